@@ -1,0 +1,157 @@
+"""Degrees of freedom, precomputed element geometry and the fixed sparsity pattern.
+
+Everything here is computed once per mesh with numpy; the arrays travel into the
+jitted energy functions as arguments (closing over them would make XLA
+constant-fold large arrays for seconds).
+
+Unknowns: displacement (u_X, u_Y) at every P2 node, pressure p at every vertex.
+Boundary conditions (half domain): bottom Y = 0 and right wall X = W clamped,
+symmetry axis X = 0 with u_X = 0, free surface Y = 1 free.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import NamedTuple
+
+import jax.numpy as jnp
+import numpy as np
+import scipy.sparse as sp
+
+from .element import EDGE_POINTS, EDGE_WEIGHTS, TRI_POINTS, TRI_WEIGHTS, edge_p2_derivatives, p1_values, p2_gradients
+from .mesh import Mesh
+
+
+class MeshArrays(NamedTuple):
+    """The device arrays the energy needs (a pytree of jnp arrays)."""
+
+    elem_u: jnp.ndarray  # (ne, 12) full-vector index of (u_X, u_Y) per P2 node
+    elem_p: jnp.ndarray  # (ne, 3) full-vector index of p per vertex
+    grad_N: jnp.ndarray  # (ne, nq, 6, 2) physical gradients of the P2 shape functions
+    weights: jnp.ndarray  # (ne, nq) quadrature weights × Jacobian
+    p1_at_q: jnp.ndarray  # (nq, 3)
+    edge_u: jnp.ndarray  # (ns, 6) full-vector index of (u_X, u_Y) per edge node
+    edge_dX: jnp.ndarray  # (ns,) reference length of each surface edge
+    edge_dN: jnp.ndarray  # (nqe, 3) d/dt of the edge shape functions
+    edge_w: jnp.ndarray  # (nqe,)
+    free: jnp.ndarray  # (n_free,) full-vector index of every unknown
+    tip_uy: jnp.ndarray  # () position of u_Y(0, 1) in the reduced vector
+    hess_keep: jnp.ndarray  # element/edge Hessian entries that touch two unknowns
+    hess_slot: jnp.ndarray  # their CSR data slot
+    csr_indices: jnp.ndarray  # (nnz,) — its length fixes the number of slots
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Discretization:
+    """A mesh with its dof numbering, element data and Hessian sparsity pattern."""
+
+    mesh: Mesh
+    arrays: MeshArrays
+    n_full: int
+    free: np.ndarray  # full index of each reduced unknown
+    n_displacement_free: int
+    # Hessian pattern: element/edge Hessian entries → CSR data positions
+    hess_keep: np.ndarray  # indices into the flattened element+edge Hessian entries
+    hess_slot: np.ndarray  # CSR data slot of each kept entry
+    csr_indices: np.ndarray
+    csr_indptr: np.ndarray
+
+    @property
+    def n_dofs(self) -> int:
+        return int(self.free.size)
+
+    def reduce(self, u: np.ndarray, p: np.ndarray) -> np.ndarray:
+        full = np.concatenate([np.asarray(u).reshape(-1), np.asarray(p)])
+        return full[self.free]
+
+    def expand(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Reduced vector → (u (n_nodes, 2), p (n_vertices,)) with the constraints applied."""
+        full = np.zeros(self.n_full)
+        full[self.free] = np.asarray(z)
+        nn = self.mesh.n_nodes
+        return full[: 2 * nn].reshape(nn, 2), full[2 * nn :]
+
+    def csr(self, data: np.ndarray) -> sp.csr_matrix:
+        n = self.n_dofs
+        return sp.csr_matrix((np.asarray(data), self.csr_indices, self.csr_indptr), shape=(n, n))
+
+
+def discretize(mesh: Mesh) -> Discretization:
+    nodes, elements = mesh.nodes, mesh.elements
+    nn, nv = mesh.n_nodes, mesh.n_vertices
+    n_full = 2 * nn + nv
+
+    # --- element geometry (straight-sided triangles: affine map)
+    v = nodes[elements[:, :3]]
+    J = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]], axis=-1)  # (ne, 2, 2): columns ∂X/∂ξ, ∂X/∂η
+    detJ = J[:, 0, 0] * J[:, 1, 1] - J[:, 0, 1] * J[:, 1, 0]
+    if np.any(detJ <= 0):
+        raise RuntimeError("mesh has inverted or degenerate elements")
+    Jinv = np.linalg.inv(J)  # (ne, 2, 2)
+    dN_ref = p2_gradients(TRI_POINTS)  # (nq, 6, 2)
+    grad_N = np.einsum("qak,ekd->eqad", dN_ref, Jinv)
+    weights = detJ[:, None] * TRI_WEIGHTS[None, :]
+
+    elem_u = np.stack([2 * elements, 2 * elements + 1], axis=-1).reshape(-1, 12)
+    elem_p = 2 * nn + elements[:, :3]
+
+    se = mesh.surface_edges
+    edge_u = np.stack([2 * se, 2 * se + 1], axis=-1).reshape(-1, 6)
+    edge_dX = nodes[se[:, 1], 0] - nodes[se[:, 0], 0]
+
+    # --- constraints
+    X, Y = nodes[:, 0], nodes[:, 1]
+    fixed_x = (Y == 0.0) | (X == mesh.width) | (X == 0.0)
+    fixed_y = (Y == 0.0) | (X == mesh.width)
+    is_free = np.ones(n_full, bool)
+    is_free[0 : 2 * nn : 2] = ~fixed_x
+    is_free[1 : 2 * nn : 2] = ~fixed_y
+    free = np.flatnonzero(is_free)
+    reduced_of = np.full(n_full, -1)
+    reduced_of[free] = np.arange(free.size)
+    tip = mesh.tip_node
+    tip_uy = reduced_of[2 * tip + 1]
+
+    # --- Hessian sparsity pattern, once per mesh (values refreshed per Newton step)
+    elem_dofs = np.concatenate([elem_u, elem_p], axis=1)  # (ne, 15)
+    rows_e = np.repeat(elem_dofs, 15, axis=1).ravel()
+    cols_e = np.tile(elem_dofs, (1, 15)).ravel()
+    rows_s = np.repeat(edge_u, 6, axis=1).ravel()
+    cols_s = np.tile(edge_u, (1, 6)).ravel()
+    r = reduced_of[np.concatenate([rows_e, rows_s])]
+    c = reduced_of[np.concatenate([cols_e, cols_s])]
+    keep = np.flatnonzero((r >= 0) & (c >= 0))
+    n = free.size
+    key = r[keep].astype(np.int64) * n + c[keep]
+    unique_keys, slot = np.unique(key, return_inverse=True)
+    csr_rows = unique_keys // n
+    csr_indices = (unique_keys % n).astype(np.int32)
+    csr_indptr = np.searchsorted(csr_rows, np.arange(n + 1)).astype(np.int32)
+
+    arrays = MeshArrays(
+        elem_u=jnp.asarray(elem_u, dtype=jnp.int32),
+        elem_p=jnp.asarray(elem_p, dtype=jnp.int32),
+        grad_N=jnp.asarray(grad_N),
+        weights=jnp.asarray(weights),
+        p1_at_q=jnp.asarray(p1_values(TRI_POINTS)),
+        edge_u=jnp.asarray(edge_u, dtype=jnp.int32),
+        edge_dX=jnp.asarray(edge_dX),
+        edge_dN=jnp.asarray(edge_p2_derivatives(EDGE_POINTS)),
+        edge_w=jnp.asarray(EDGE_WEIGHTS),
+        free=jnp.asarray(free, dtype=jnp.int32),
+        tip_uy=jnp.asarray(tip_uy, dtype=jnp.int32),
+        hess_keep=jnp.asarray(keep, dtype=jnp.int32),
+        hess_slot=jnp.asarray(slot, dtype=jnp.int32),
+        csr_indices=jnp.asarray(csr_indices),
+    )
+    return Discretization(
+        mesh=mesh,
+        arrays=arrays,
+        n_full=n_full,
+        free=free,
+        n_displacement_free=int(np.sum(free < 2 * nn)),
+        hess_keep=keep,
+        hess_slot=slot,
+        csr_indices=csr_indices,
+        csr_indptr=csr_indptr,
+    )

@@ -1,0 +1,218 @@
+"""Graded P2 triangle meshes of the half layer X ∈ [0, W], Y ∈ [0, 1] (units of H).
+
+The base mesh is built in "square-polar" coordinates around the contact line
+(0, 1): rings of constant ρ = max(X, 1 − Y) spaced geometrically from ρ_min to 1,
+each cut into the same number of elements, so the element size is proportional
+to the distance from the tip over every scale from ρ_min up to H — the smooth
+grading that the reference computations found essential (solver-findings.md:
+the error sits at the intermediate scales, not at the tip). Beyond X = 1 the
+columns continue with growing width up to the clamped wall at X = W.
+
+Finer levels are red refinements (each triangle split in four), so a coarse P2
+field is interpolated exactly onto the next level: the coarse solve is the start
+of the fine one and, with it, an error estimate.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .element import p1_values, p2_values
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Mesh:
+    """An immutable P2 triangle mesh with its boundary sets.
+
+    nodes:     (n_nodes, 2) P2 node coordinates; the first ``n_vertices`` are vertices.
+    elements:  (n_elements, 6) P2 node indices, ordered v0 v1 v2 m01 m12 m20, CCW.
+    surface_edges: (n_surface, 3) nodes (left vertex, right vertex, midpoint) of the
+               edges on the free surface Y = 1, sorted by X.
+    """
+
+    nodes: np.ndarray
+    elements: np.ndarray
+    n_vertices: int
+    surface_edges: np.ndarray
+    width: float
+    level: int = 0
+
+    @property
+    def vertices(self) -> np.ndarray:
+        return self.nodes[: self.n_vertices]
+
+    @property
+    def triangles(self) -> np.ndarray:
+        return self.elements[:, :3]
+
+    @property
+    def tip_node(self) -> int:
+        return int(np.flatnonzero((self.nodes[:, 0] == 0.0) & (self.nodes[:, 1] == 1.0))[0])
+
+    @property
+    def n_nodes(self) -> int:
+        return self.nodes.shape[0]
+
+    @property
+    def n_elements(self) -> int:
+        return self.elements.shape[0]
+
+    def element_sizes(self) -> np.ndarray:
+        """Longest edge of each triangle."""
+        v = self.nodes[self.triangles]
+        edges = v[:, [1, 2, 0]] - v
+        return np.sqrt((edges**2).sum(-1)).max(-1)
+
+    def min_tip_element_size(self) -> float:
+        """Size of the largest element touching the contact line."""
+        touching = np.any(self.triangles == self.tip_node, axis=1)
+        return float(self.element_sizes()[touching].max())
+
+    def surface_nodes(self) -> np.ndarray:
+        """All P2 nodes on Y = 1 in increasing X (vertices and midpoints)."""
+        e = self.surface_edges
+        order = np.concatenate([e[:, [0, 2]].ravel(), e[-1:, 1]])
+        return order
+
+
+def _with_midpoints(vertices: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Add one P2 node per unique edge; returns (nodes, elements)."""
+    nv = vertices.shape[0]
+    local = np.array([[0, 1], [1, 2], [2, 0]])
+    pairs = np.sort(triangles[:, local], axis=-1).reshape(-1, 2)
+    unique, inverse = np.unique(pairs, axis=0, return_inverse=True)
+    mids = 0.5 * (vertices[unique[:, 0]] + vertices[unique[:, 1]])
+    nodes = np.concatenate([vertices, mids])
+    elements = np.concatenate([triangles, nv + inverse.reshape(-1, 3)], axis=1)
+    return nodes, elements
+
+
+def _surface_edges(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
+    local = [(0, 1, 3), (1, 2, 4), (2, 0, 5)]
+    y = nodes[:, 1]
+    found = []
+    for a, b, m in local:
+        on_top = (y[elements[:, a]] == 1.0) & (y[elements[:, b]] == 1.0)
+        found.append(elements[on_top][:, [a, b, m]])
+    edges = np.concatenate(found)
+    x = nodes[:, 0]
+    flip = x[edges[:, 0]] > x[edges[:, 1]]
+    edges[flip] = edges[flip][:, [1, 0, 2]]
+    return edges[np.argsort(x[edges[:, 0]])]
+
+
+def _orient(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    v = vertices[triangles]
+    area2 = (v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (
+        v[:, 1, 1] - v[:, 0, 1]
+    )
+    if np.any(area2 == 0.0):
+        raise RuntimeError("degenerate triangle in mesh construction")
+    out = triangles.copy()
+    out[area2 < 0] = out[area2 < 0][:, [0, 2, 1]]
+    return out
+
+
+def graded_mesh(
+    rho_min: float,
+    ring_ratio: float,
+    elements_per_arm: int,
+    column_widths: np.ndarray,
+) -> Mesh:
+    """Base mesh: square-polar rings from ``rho_min`` to 1, then columns out to X = W.
+
+    ``column_widths`` are the widths of the columns beyond X = 1; W = 1 + their sum.
+    """
+    if not (0.0 < rho_min < 1.0):
+        raise ValueError(f"rho_min must lie in (0, 1), got {rho_min}")
+    M = int(elements_per_arm)
+    n_rings = max(1, math.ceil(math.log(1.0 / rho_min) / math.log(ring_ratio)))
+    rho = rho_min ** (1.0 - np.arange(n_rings + 1) / n_rings)  # rho[-1] == 1 exactly
+    rho[-1] = 1.0
+    t = np.arange(2 * M + 1) / M
+    # P(t): first arm (ξ, η) = (t, 1) runs from the symmetry axis along depth η = ρ,
+    # second arm (1, 2 − t) rises to the free surface; X = ρ ξ, Y = 1 − ρ η.
+    xi = np.minimum(t, 1.0)
+    eta = np.minimum(2.0 - t, 1.0)
+    X = rho[:, None] * xi[None, :]
+    Y = 1.0 - rho[:, None] * eta[None, :]
+    X[:, 0] = 0.0
+    Y[:, -1] = 1.0
+    Y[-1, : M + 1] = 0.0
+    X[-1, M:] = 1.0
+    nt = 2 * M + 1
+    ring_id = 1 + np.arange((n_rings + 1) * nt).reshape(n_rings + 1, nt)
+    verts = [np.array([[0.0, 1.0]]), np.stack([X.ravel(), Y.ravel()], axis=1)]
+    tris = [np.stack([np.zeros(2 * M, int), ring_id[0, :-1], ring_id[0, 1:]], axis=1)]
+    a, b = ring_id[:-1, :-1].ravel(), ring_id[1:, :-1].ravel()
+    c, d = ring_id[1:, 1:].ravel(), ring_id[:-1, 1:].ravel()
+    tris += [np.stack([a, b, c], 1), np.stack([a, c, d], 1)]
+
+    # Columns beyond X = 1 share the η-points of the last ring's outer arm.
+    col_x = 1.0 + np.cumsum(np.asarray(column_widths, float))
+    width = float(col_x[-1]) if col_x.size else 1.0
+    if col_x.size:
+        prev = ring_id[-1, M:]  # from the bottom (Y = 0) to the surface (Y = 1)
+        y_col = Y[-1, M:]
+        next_id = ring_id[-1, -1] + 1
+        for xc in col_x:
+            ids = next_id + np.arange(M + 1)
+            next_id += M + 1
+            verts.append(np.stack([np.full(M + 1, xc), y_col], axis=1))
+            p0, p1, q0, q1 = prev[:-1], prev[1:], ids[:-1], ids[1:]
+            tris += [np.stack([p0, q0, q1], 1), np.stack([p0, q1, p1], 1)]
+            prev = ids
+    vertices = np.concatenate(verts)
+    triangles = _orient(vertices, np.concatenate(tris))
+    nodes, elements = _with_midpoints(vertices, triangles)
+    return Mesh(nodes, elements, vertices.shape[0], _surface_edges(nodes, elements), width, 0)
+
+
+# Red refinement: child triangles in terms of the parent's P2 nodes.
+_CHILDREN = np.array([[0, 3, 5], [3, 1, 4], [5, 4, 2], [3, 4, 5]])
+_PARENT_BARY = np.array(
+    [[1, 0, 0], [0, 1, 0], [0, 0, 1], [0.5, 0.5, 0], [0, 0.5, 0.5], [0.5, 0, 0.5]]
+)
+
+
+def _child_node_bary() -> np.ndarray:
+    """Barycentric coordinates, in the parent, of every P2 node of every child: (4, 6, 3)."""
+    out = np.empty((4, 6, 3))
+    for k, child in enumerate(_CHILDREN):
+        corners = _PARENT_BARY[child]
+        out[k, :3] = corners
+        out[k, 3] = 0.5 * (corners[0] + corners[1])
+        out[k, 4] = 0.5 * (corners[1] + corners[2])
+        out[k, 5] = 0.5 * (corners[2] + corners[0])
+    return out
+
+
+_CHILD_BARY = _child_node_bary()
+
+
+def refine(mesh: Mesh) -> Mesh:
+    """Red refinement: the coarse P2 nodes become the fine vertices."""
+    triangles = mesh.elements[:, _CHILDREN].reshape(-1, 3)
+    nodes, elements = _with_midpoints(mesh.nodes, triangles)
+    return Mesh(nodes, elements, mesh.n_nodes, _surface_edges(nodes, elements), mesh.width, mesh.level + 1)
+
+
+def prolongate(coarse: Mesh, fine: Mesh, u: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Interpolate a coarse P2 displacement (n_nodes, 2) and P1 pressure (n_vertices,)
+    exactly onto ``fine = refine(coarse)``."""
+    bary = _CHILD_BARY.reshape(-1, 3)
+    ref = bary[:, 1:]  # barycentric → reference coordinates (ξ, η) = (L1, L2)
+    S2 = p2_values(ref)  # (24, 6)
+    S1 = p1_values(ref)  # (24, 3)
+    u_f = np.einsum("qa,ead->eqd", S2, u[coarse.elements])  # (ne, 24, 2)
+    p_f = np.einsum("qa,ea->eq", S1, p[coarse.elements[:, :3]])
+    fine_u = np.empty((fine.n_nodes, 2))
+    fine_p = np.empty(fine.n_vertices)
+    ids = fine.elements.reshape(coarse.n_elements, 24)
+    fine_u[ids.ravel()] = u_f.reshape(-1, 2)
+    vids = fine.elements.reshape(coarse.n_elements, 4, 6)[:, :, :3].reshape(coarse.n_elements, 12)
+    fine_p[vids.ravel()] = p_f.reshape(coarse.n_elements, 4, 6)[:, :, :3].reshape(-1)
+    return fine_u, fine_p

@@ -1,0 +1,150 @@
+"""Newton–Krylov iteration with a line search on the residual norm.
+
+The static ridge is a saddle point of 𝒰 (the pressure is a multiplier), so the merit
+function is φ = ½‖r‖² rather than 𝒰. Each step either
+  * assembles and factorises the sparse Hessian and takes the exact Newton step, or
+  * reuses the last factorisation as preconditioner of GMRES on exact Hessian-vector
+    products (inexact Newton), refactorising only when GMRES stalls.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from typing import Callable
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from .linsolve import Factorization
+
+
+@dataclasses.dataclass(frozen=True)
+class NewtonOptions:
+    max_iterations: int = 25
+    rtol: float = 1e-10  # ‖r‖₂ ≤ rtol · force scale
+    step_tol: float = 1e-9  # ‖Δz‖∞ ≤ step_tol · (1 + ‖z‖∞)
+    armijo: float = 1e-4
+    min_step_length: float = 2.0**-12
+    reuse_factorization: bool = True
+    krylov_maxiter: int = 12
+    backend: str = "auto"
+
+
+@dataclasses.dataclass
+class NewtonStats:
+    converged: bool = False
+    iterations: int = 0
+    residual_history: list = dataclasses.field(default_factory=list)
+    step_history: list = dataclasses.field(default_factory=list)
+    step_lengths: list = dataclasses.field(default_factory=list)
+    factorizations: int = 0
+    krylov_iterations: int = 0
+    times: dict = dataclasses.field(
+        default_factory=lambda: {"residual": 0.0, "assembly": 0.0, "factorization": 0.0, "solve": 0.0, "line_search": 0.0}
+    )
+    message: str = ""
+
+    def merge(self, other: "NewtonStats") -> None:
+        self.iterations += other.iterations
+        self.residual_history += other.residual_history
+        self.step_history += other.step_history
+        self.factorizations += other.factorizations
+        self.krylov_iterations += other.krylov_iterations
+        for k, v in other.times.items():
+            self.times[k] = self.times.get(k, 0.0) + v
+
+
+@dataclasses.dataclass(frozen=True)
+class NewtonProblem:
+    """Callables on numpy vectors that define one nonlinear solve."""
+
+    residual: Callable[[np.ndarray], np.ndarray]
+    hessian: Callable[[np.ndarray], object]  # → scipy sparse matrix
+    hvp: Callable[[np.ndarray, np.ndarray], np.ndarray]
+    admissible: Callable[[np.ndarray], bool]
+    force_scale: float
+
+
+def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = NewtonOptions(),
+           factor: Factorization | None = None):
+    """Solve r(z) = 0 from z0. Returns (z, stats, factorization at or near z).
+
+    Never raises on non-convergence: ``stats.converged`` says, and callers decide.
+    """
+    st = NewtonStats()
+    T = st.times
+    z = np.array(z0, dtype=float)
+    t0 = time.perf_counter()
+    r = problem.residual(z)
+    T["residual"] += time.perf_counter() - t0
+    tol = options.rtol * problem.force_scale
+    last_step = np.inf
+    if not np.all(np.isfinite(r)):
+        st.message = "residual is not finite at the initial state"
+        return z, st, factor
+    for it in range(options.max_iterations + 1):
+        rnorm = float(np.linalg.norm(r))
+        st.residual_history.append(rnorm)
+        if rnorm <= tol and last_step <= options.step_tol * (1.0 + np.abs(z).max()):
+            st.converged = True
+            st.message = "converged"
+            return z, st, factor
+        if it == options.max_iterations:
+            st.message = f"no convergence in {options.max_iterations} Newton iterations"
+            return z, st, factor
+        st.iterations += 1
+        # --- step: preconditioned Krylov with an old factorisation, else a fresh one
+        dz = None
+        if factor is not None and options.reuse_factorization:
+            t0 = time.perf_counter()
+            A = spla.LinearOperator((z.size, z.size), matvec=lambda v: problem.hvp(z, v), dtype=float)
+            count = [0]
+
+            def cb(_):
+                count[0] += 1
+
+            # forcing term: loose far from the solution, tight near it (quadratic-ish rate)
+            eta = min(1e-2, max(1e-12, rnorm / max(problem.force_scale, 1e-300)))
+            dz, info = spla.gmres(A, -r, M=factor.as_operator(), rtol=eta, atol=0.0, restart=options.krylov_maxiter,
+                                  maxiter=1, callback=cb, callback_type="pr_norm")
+            st.krylov_iterations += count[0]
+            T["solve"] += time.perf_counter() - t0
+            if info != 0 or not np.all(np.isfinite(dz)):
+                dz = None
+        if dz is None:
+            t0 = time.perf_counter()
+            H = problem.hessian(z)
+            t1 = time.perf_counter()
+            factor = Factorization(H, options.backend)
+            st.factorizations += 1
+            t2 = time.perf_counter()
+            dz = factor.solve(-r)
+            t3 = time.perf_counter()
+            T["assembly"] += t1 - t0
+            T["factorization"] += t2 - t1
+            T["solve"] += t3 - t2
+        # --- backtracking line search on φ = ½‖r‖² (φ'(0) = −‖r‖² for the Newton step)
+        t0 = time.perf_counter()
+        alpha = 1.0
+        phi0 = 0.5 * rnorm**2
+        accepted = False
+        while alpha >= options.min_step_length:
+            trial = z + alpha * dz
+            if problem.admissible(trial):
+                r_trial = problem.residual(trial)
+                if np.all(np.isfinite(r_trial)):
+                    phi = 0.5 * float(r_trial @ r_trial)
+                    if phi <= phi0 * (1.0 - 2.0 * options.armijo * alpha) or rnorm <= 10 * tol:
+                        accepted = True
+                        break
+            alpha *= 0.5
+        T["line_search"] += time.perf_counter() - t0
+        st.step_lengths.append(alpha)
+        if not accepted:
+            st.message = "line search failed: no step length reduces the residual"
+            return z, st, factor
+        z, r = trial, r_trial
+        last_step = float(np.abs(alpha * dz).max())
+        st.step_history.append(last_step)
+    return z, st, factor

@@ -1,0 +1,166 @@
+"""`solve_ridge`: the static wetting ridge of one scene.
+
+Pipeline (each stage reuses the previous one):
+  1. a base mesh sized to the scene's length scales (resolution.scene_mesh);
+  2. continuation in γ/γ_s from rest to the target on the base mesh;
+  3. red refinement, exact P2 interpolation of the solution, a few Newton steps
+     at full load — repeated ``refinements`` times;
+  4. h_r on the last two levels gives the error estimate.
+"""
+
+from __future__ import annotations
+
+import time
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .assembly import Discretization, discretize
+from .continuation import ContinuationOptions, continuation
+from .energy import hessian_values, hessian_vector_product, residual, strain_margin
+from .errors import SolverError
+from .material import make_material
+from .mesh import prolongate, refine
+from .newton import NewtonOptions, NewtonProblem, NewtonStats, newton
+from .parameters import validate_parameters
+from .resolution import get_resolution, scene_mesh
+from .solution import RidgeSolution, tip_angle
+
+
+def _require_x64() -> None:
+    if not jax.config.jax_enable_x64:
+        raise RuntimeError(
+            "softridge computes in float64: call softridge.enable_x64() (or set "
+            "JAX_ENABLE_X64=1) before solving"
+        )
+
+
+def newton_problem(disc: Discretization, material, s: float, load: float) -> NewtonProblem:
+    """The NewtonProblem of one mesh, material, s and load (numpy in, numpy out)."""
+    a, nf = disc.arrays, disc.n_full
+    checks_strain = material.name == "gent"
+
+    def res(z):
+        return np.asarray(residual(jnp.asarray(z), a, material, s, load, n_full=nf))
+
+    def hess(z):
+        return disc.csr(np.asarray(hessian_values(jnp.asarray(z), a, material, s, n_full=nf)))
+
+    def hvp(z, v):
+        return np.asarray(hessian_vector_product(jnp.asarray(z), jnp.asarray(v), a, material, s, load, n_full=nf))
+
+    def admissible(z):
+        return (not checks_strain) or float(strain_margin(jnp.asarray(z), a, material, n_full=nf)) > 0.0
+
+    return NewtonProblem(res, hess, hvp, admissible, force_scale=max(0.5 * s * load, 1e-300))
+
+
+def _tangent_rhs(disc: Discretization, s: float) -> np.ndarray:
+    rhs = np.zeros(disc.n_dofs)
+    rhs[int(disc.arrays.tip_uy)] = 0.5 * s  # −∂r/∂λ: the point force per unit load
+    return rhs
+
+
+def _rest_state(disc: Discretization) -> np.ndarray:
+    return disc.reduce(np.zeros((disc.mesh.n_nodes, 2)), np.ones(disc.mesh.n_vertices))  # p = G: stress-free
+
+
+def solve_ridge(
+    s: float,
+    theta_s: float,
+    model: str = "neo-hookean",
+    I_m: float | None = None,
+    resolution="default",
+    *,
+    newton_options: NewtonOptions = NewtonOptions(),
+    continuation_options: ContinuationOptions = ContinuationOptions(),
+) -> RidgeSolution:
+    """Static wetting ridge for s = γ_s/(GH) and solid angle θ_S (degrees).
+
+    Raises ValueError for parameters out of range (before any compute) and
+    SolverError, with diagnostics, when a solve does not converge.
+    """
+    params = validate_parameters(s, theta_s, model, I_m)
+    res = get_resolution(resolution)
+    _require_x64()
+    t_start = time.perf_counter()
+    material = make_material(params.model, params.I_m)
+    load = params.gamma_ratio
+    timings = {"mesh": 0.0}
+
+    t0 = time.perf_counter()
+    disc = discretize(scene_mesh(params, res))
+    timings["mesh"] += time.perf_counter() - t0
+    try:
+        z, factor, stats, rec = continuation(
+            lambda lam: newton_problem(disc, material, params.s, lam),
+            _tangent_rhs(disc, params.s),
+            _rest_state(disc),
+            load,
+            newton_options,
+            continuation_options,
+        )
+    except SolverError as err:
+        err.diagnostics.update(level=0, dofs=disc.n_dofs, parameters=params.to_dict())
+        raise
+    heights = [_ridge_height(disc, z)]
+    dofs = [disc.n_dofs]
+    for _ in range(res.refinements):
+        t0 = time.perf_counter()
+        fine = discretize(refine(disc.mesh))
+        u, p = disc.expand(z)
+        z0 = fine.reduce(*prolongate(disc.mesh, fine.mesh, u, p))
+        timings["mesh"] += time.perf_counter() - t0
+        z, st, factor = newton(newton_problem(fine, material, params.s, load), z0, newton_options)
+        stats.merge(st)
+        if not st.converged:
+            raise SolverError(
+                f"Newton did not converge on refinement level {fine.mesh.level}: {st.message}",
+                {
+                    "level": fine.mesh.level,
+                    "dofs": fine.n_dofs,
+                    "newton_iterations": st.iterations,
+                    "residual_history": st.residual_history,
+                    "ridge_heights_so_far": heights,
+                    "parameters": params.to_dict(),
+                    "suggestion": "try resolution='coarse' to inspect the scene, or a smaller load step "
+                    "(ContinuationOptions.initial_step)",
+                },
+            )
+        disc = fine
+        heights.append(_ridge_height(disc, z))
+        dofs.append(disc.n_dofs)
+    u, p = disc.expand(z)
+    if not (np.all(np.isfinite(u)) and np.all(np.isfinite(p))):
+        raise SolverError("solution contains non-finite values", {"parameters": params.to_dict()})
+    timings.update(stats.times)
+    return RidgeSolution(
+        parameters=params,
+        resolution=res.name,
+        mesh=disc.mesh,
+        displacement=u,
+        pressure=p,
+        ridge_height=heights[-1],
+        tip_angle=tip_angle(disc.mesh, u),
+        error_estimate=_error_estimate(heights),
+        dofs=disc.n_dofs,
+        newton_iterations=stats.iterations,
+        residual_history=tuple(stats.residual_history),
+        wall_time=time.perf_counter() - t_start,
+        converged=True,
+        level_ridge_heights=tuple(heights),
+        level_dofs=tuple(dofs),
+        timings=timings | {"factorizations": stats.factorizations, "krylov_iterations": stats.krylov_iterations},
+        continuation_loads=tuple(rec.loads),
+    )
+
+
+def _ridge_height(disc: Discretization, z: np.ndarray) -> float:
+    return float(z[int(disc.arrays.tip_uy)])
+
+
+def _error_estimate(heights: list) -> float:
+    """|h_L − h_{L−1}|: an upper bound of the error on level L when the levels converge
+    at least linearly in the element size (each level halves it)."""
+    return abs(heights[-1] - heights[-2]) if len(heights) > 1 else float("nan")

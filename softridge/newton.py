@@ -64,6 +64,7 @@ class NewtonProblem:
     hvp: Callable[[np.ndarray, np.ndarray], np.ndarray]
     admissible: Callable[[np.ndarray], bool]
     force_scale: float
+    residual_floor: float = 0.0  # round-off level of ‖r‖ (cancelling internal forces)
 
 
 def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = NewtonOptions(),
@@ -78,7 +79,7 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
     t0 = time.perf_counter()
     r = problem.residual(z)
     T["residual"] += time.perf_counter() - t0
-    tol = options.rtol * problem.force_scale
+    tol = options.rtol * problem.force_scale + problem.residual_floor
     last_step = np.inf
     if not np.all(np.isfinite(r)):
         st.message = "residual is not finite at the initial state"
@@ -86,7 +87,11 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
     for it in range(options.max_iterations + 1):
         rnorm = float(np.linalg.norm(r))
         st.residual_history.append(rnorm)
-        if rnorm <= tol and last_step <= options.step_tol * (1.0 + np.abs(z).max()):
+        small_step = last_step <= options.step_tol * (1.0 + np.abs(z).max())
+        # Below the tolerance a step that no longer halves the residual is round-off
+        # driven (ill-conditioned stiff scenes): the iterate is as converged as it gets.
+        stagnated = len(st.residual_history) > 1 and st.residual_history[-2] <= tol and rnorm > 0.5 * st.residual_history[-2]
+        if rnorm <= tol and (small_step or stagnated):
             st.converged = True
             st.message = "converged"
             return z, st, factor
@@ -94,53 +99,29 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
             st.message = f"no convergence in {options.max_iterations} Newton iterations"
             return z, st, factor
         st.iterations += 1
-        # --- step: preconditioned Krylov with an old factorisation, else a fresh one
-        dz = None
-        if factor is not None and options.reuse_factorization:
-            t0 = time.perf_counter()
-            A = spla.LinearOperator((z.size, z.size), matvec=lambda v: problem.hvp(z, v), dtype=float)
-            count = [0]
-
-            def cb(_):
-                count[0] += 1
-
-            # forcing term: loose far from the solution, tight near it (quadratic-ish rate)
-            eta = min(1e-2, max(1e-12, rnorm / max(problem.force_scale, 1e-300)))
-            dz, info = spla.gmres(A, -r, M=factor.as_operator(), rtol=eta, atol=0.0, restart=options.krylov_maxiter,
-                                  maxiter=1, callback=cb, callback_type="pr_norm")
-            st.krylov_iterations += count[0]
-            T["solve"] += time.perf_counter() - t0
-            if info != 0 or not np.all(np.isfinite(dz)):
-                dz = None
-        if dz is None:
-            t0 = time.perf_counter()
-            H = problem.hessian(z)
-            t1 = time.perf_counter()
-            factor = Factorization(H, options.backend)
-            st.factorizations += 1
-            t2 = time.perf_counter()
-            dz = factor.solve(-r)
-            t3 = time.perf_counter()
-            T["assembly"] += t1 - t0
-            T["factorization"] += t2 - t1
-            T["solve"] += t3 - t2
-        # --- backtracking line search on φ = ½‖r‖² (φ'(0) = −‖r‖² for the Newton step)
-        t0 = time.perf_counter()
-        alpha = 1.0
-        phi0 = 0.5 * rnorm**2
+        # --- step: preconditioned Krylov with an old factorisation, else a fresh one;
+        # if the inexact step fails the line search, retry once with a fresh factorisation.
         accepted = False
-        while alpha >= options.min_step_length:
-            trial = z + alpha * dz
-            if problem.admissible(trial):
-                r_trial = problem.residual(trial)
-                if np.all(np.isfinite(r_trial)):
-                    phi = 0.5 * float(r_trial @ r_trial)
-                    if phi <= phi0 * (1.0 - 2.0 * options.armijo * alpha) or rnorm <= 10 * tol:
-                        accepted = True
-                        break
-            alpha *= 0.5
-        T["line_search"] += time.perf_counter() - t0
-        st.step_lengths.append(alpha)
+        for fresh in ((False, True) if factor is not None and options.reuse_factorization else (True,)):
+            if fresh:
+                t0 = time.perf_counter()
+                H = problem.hessian(z)
+                t1 = time.perf_counter()
+                factor = Factorization(H, options.backend)
+                st.factorizations += 1
+                t2 = time.perf_counter()
+                dz = factor.solve(-r)
+                t3 = time.perf_counter()
+                T["assembly"] += t1 - t0
+                T["factorization"] += t2 - t1
+                T["solve"] += t3 - t2
+            else:
+                dz = _krylov_step(problem, z, r, rnorm, factor, options, st)
+                if dz is None:
+                    continue
+            alpha, trial, r_trial, accepted = _line_search(problem, z, dz, r, rnorm, tol, options, st)
+            if accepted:
+                break
         if not accepted:
             st.message = "line search failed: no step length reduces the residual"
             return z, st, factor
@@ -148,3 +129,46 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
         last_step = float(np.abs(alpha * dz).max())
         st.step_history.append(last_step)
     return z, st, factor
+
+
+def _krylov_step(problem, z, r, rnorm, factor, options, st):
+    """GMRES on exact Hessian-vector products, preconditioned by an older factorisation."""
+    t0 = time.perf_counter()
+    A = spla.LinearOperator((z.size, z.size), matvec=lambda v: problem.hvp(z, v), dtype=float)
+    count = [0]
+
+    def cb(_):
+        count[0] += 1
+
+    # forcing term: loose far from the solution, tight near it (superlinear convergence)
+    eta = min(1e-2, max(1e-12, rnorm / max(problem.force_scale, 1e-300)))
+    dz, info = spla.gmres(A, -r, M=factor.as_operator(), rtol=eta, atol=0.0, restart=options.krylov_maxiter,
+                          maxiter=1, callback=cb, callback_type="pr_norm")
+    st.krylov_iterations += count[0]
+    st.times["solve"] += time.perf_counter() - t0
+    if info != 0 or not np.all(np.isfinite(dz)):
+        return None
+    return dz
+
+
+def _line_search(problem, z, dz, r, rnorm, tol, options, st):
+    """Backtracking on φ = ½‖r‖²; φ'(0) = −‖r‖² along the Newton direction.
+    Rejects trial states that are inadmissible (Gent: I ≥ I_m) or not finite."""
+    t0 = time.perf_counter()
+    alpha = 1.0
+    phi0 = 0.5 * rnorm**2
+    accepted, trial, r_trial = False, z, r
+    while alpha >= options.min_step_length:
+        trial = z + alpha * dz
+        if problem.admissible(trial):
+            r_trial = problem.residual(trial)
+            if np.all(np.isfinite(r_trial)):
+                phi = 0.5 * float(r_trial @ r_trial)
+                # near the tolerance, round-off dominates φ: accept the full step
+                if phi <= phi0 * (1.0 - 2.0 * options.armijo * alpha) or rnorm <= 10 * tol:
+                    accepted = True
+                    break
+        alpha *= 0.5
+    st.times["line_search"] += time.perf_counter() - t0
+    st.step_lengths.append(alpha)
+    return alpha, trial, r_trial, accepted

@@ -57,7 +57,9 @@ def scene_mesh(params: RidgeParameters, res: Resolution) -> Mesh:
     ell = ridge_width(params)
     W = res.width_factor * ell
     dx = 1.0 - 1.0 / res.ring_ratio  # continue from the last ring's radial spacing
-    cap = ell / res.elements_per_arm  # resolve the ridge, then let columns grow freely
+    # Across the ridge (X < 3ℓ) the columns stay as wide as the layer's elements are
+    # tall (near-square elements), then grow freely towards the clamped wall.
+    cap = 1.0 / res.elements_per_arm
     widths, x = [], 1.0
     while x < W:
         far = x > 3.0 * ell

@@ -53,7 +53,9 @@ def newton_problem(disc: Discretization, material, s: float, load: float) -> New
     def admissible(z):
         return (not checks_strain) or float(strain_margin(jnp.asarray(z), a, material, n_full=nf)) > 0.0
 
-    return NewtonProblem(res, hess, hvp, admissible, force_scale=max(0.5 * s * load, 1e-300))
+    # Surface-tension forces of size s cancel node by node: their round-off sets a floor.
+    floor = 1e-14 * (1.0 + s) * np.sqrt(disc.n_dofs)
+    return NewtonProblem(res, hess, hvp, admissible, force_scale=max(0.5 * s * load, 1e-300), residual_floor=floor)
 
 
 def _tangent_rhs(disc: Discretization, s: float) -> np.ndarray:

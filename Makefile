@@ -1,0 +1,20 @@
+# Two entry points for a fresh machine (see README): `make run` and `make test`.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+
+$(BIN)/softridge: pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[dev]'
+	touch $@
+
+.PHONY: run test bench
+run: $(BIN)/softridge
+	$(BIN)/softridge ridge --s 1 --theta 120 --out out/ridge
+
+test: $(BIN)/softridge
+	$(BIN)/python -m pytest -q
+
+bench: $(BIN)/softridge
+	$(BIN)/python benchmarks/bench_ridge.py

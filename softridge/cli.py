@@ -1,0 +1,75 @@
+"""Command line: ``softridge ridge --s 1 --theta 120 [...]``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from .material import MODELS
+from .resolution import RESOLUTIONS
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="softridge", description="Wetting ridges on soft solids at large deformation.")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("ridge", help="static wetting ridge of one scene")
+    r.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) > 0 (tested 1e-3 … 1e4)")
+    r.add_argument("--theta", type=float, required=True, help="solid angle θ_S in degrees, in (0, 180)")
+    r.add_argument("--model", choices=MODELS, default="neo-hookean")
+    r.add_argument("--Im", type=float, default=None, help="Gent's I_m > 0 (model gent only)")
+    r.add_argument("--resolution", choices=RESOLUTIONS, default="default")
+    r.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
+    r.add_argument("--out", type=Path, default=None,
+                   help="write OUT.json (numbers and surface profile), OUT.png (profile), OUT.npz (full solution)")
+    return p
+
+
+def _ridge(args) -> int:
+    from . import enable_x64, solve_ridge
+
+    enable_x64()
+    t0 = time.perf_counter()
+    sol = solve_ridge(args.s, args.theta, model=args.model, I_m=args.Im, resolution=args.resolution)
+    wall = time.perf_counter() - t0
+    summary = sol.summary() | {"wall_time_s": wall}
+    print(f"h_r/H         = {sol.ridge_height:.8g}  (± {sol.error_estimate:.1e})")
+    print(f"tip angle     = {sol.tip_angle:.4f}°  (θ_S = {sol.theta_s:g}°)")
+    print(f"DOFs          = {sol.dofs}  (levels {list(sol.level_dofs)})")
+    print(f"Newton iters  = {sol.newton_iterations}")
+    print(f"wall time     = {wall:.2f} s (including JIT compilation)")
+    if args.out is not None:
+        from .plotting import plot_profile
+
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        prof = {k: v.tolist() for k, v in sol.surface_profile().items()}
+        base = str(args.out)
+        Path(base + ".json").write_text(json.dumps(summary | {"surface_profile": prof}, indent=1))
+        plot_profile(sol, base + ".png")
+        sol.save(base + ".npz")
+        print(f"wrote {base}.json, {base}.png, {base}.npz")
+    if args.json:
+        print(json.dumps(summary))
+    return 0
+
+
+def main(argv=None) -> int:
+    from .errors import SolverError
+
+    args = _parser().parse_args(argv)
+    try:
+        return _ridge(args)
+    except ValueError as err:
+        print(f"softridge: error: {err}", file=sys.stderr)
+        return 2
+    except SolverError as err:
+        print(f"softridge: solver failed: {err}", file=sys.stderr)
+        diag = {k: v for k, v in err.diagnostics.items() if k != "residual_history"}
+        print(json.dumps(diag, default=str), file=sys.stderr)
+        return 3
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,36 @@
+"""Figures in one consistent style (matplotlib imported only when a plot is made)."""
+
+from __future__ import annotations
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_profile(solution, path=None, ax=None, mirror: bool = True):
+    """Deformed free surface y(x) in units of H, mirrored to the full ridge."""
+    plt = _pyplot()
+    prof = solution.surface_profile()
+    x, y = prof["x"], prof["y"] - 1.0
+    own = ax is None
+    if own:
+        fig, ax = plt.subplots(figsize=(5.0, 3.2), constrained_layout=True)
+    reach = min(x[-1], 3.0 + 6.0 * solution.ridge_height)
+    keep = x <= reach
+    label = rf"$\gamma_s/GH={solution.s:g}$, $\theta_S={solution.theta_s:g}^\circ$"
+    line = ax.plot(x[keep], y[keep], lw=1.5, label=label)[0]
+    if mirror:
+        ax.plot(-x[keep], y[keep], lw=1.5, color=line.get_color())
+    ax.set_xlabel(r"$x/H$")
+    ax.set_ylabel(r"$(y - H)/H$")
+    ax.set_title(rf"$h_r/H = {solution.ridge_height:.5g}$, tip angle ${solution.tip_angle:.2f}^\circ$", fontsize=10)
+    ax.legend(frameon=False, fontsize=8)
+    if own and path is not None:
+        fig.savefig(path, dpi=200)
+        plt.close(fig)
+    return ax

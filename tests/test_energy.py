@@ -1,0 +1,55 @@
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from softridge.assembly import discretize
+from softridge.energy import hessian_values, hessian_vector_product, residual, total_energy
+from softridge.material import Gent, NeoHookean
+from softridge.mesh import graded_mesh
+
+
+def _disc():
+    return discretize(graded_mesh(1e-3, 2.0, 2, np.array([0.5, 1.0, 2.0])))
+
+
+def test_rest_state_is_stress_free_with_p_equal_G():
+    d = _disc()
+    z = d.reduce(np.zeros((d.mesh.n_nodes, 2)), np.ones(d.mesh.n_vertices))
+    r = np.array(residual(jnp.asarray(z), d.arrays, NeoHookean(), 2.0, 0.5, n_full=d.n_full))
+    tip = int(d.arrays.tip_uy)
+    assert r[tip] == -0.5 * 2.0 * 0.5  # only the point force γ/2 = s (γ/γ_s)/2
+    r[tip] = 0.0
+    assert np.abs(r).max() < 1e-14
+
+
+def test_derivatives_are_consistent():
+    d = _disc()
+    rng = np.random.default_rng(1)
+    X, Y = d.mesh.nodes.T
+    smooth = np.stack([0.05 * Y * np.sin(X), 0.1 * Y * np.exp(-X)], 1)  # moderate strain, I < I_m
+    z = d.reduce(smooth, 1 + 0.1 * rng.standard_normal(d.mesh.n_vertices))
+    z = jnp.asarray(z)
+    v = jnp.asarray(rng.standard_normal(z.size))
+    for mat in (NeoHookean(), Gent(I_m=5.0)):
+        args = (d.arrays, mat, 3.0, 0.7)
+        g = residual(z, *args, n_full=d.n_full)
+        # gradient against a central difference of the energy
+        h = 1e-6
+        e = lambda x: float(total_energy(x, *args, n_full=d.n_full))  # noqa: E731
+        fd = (e(z + h * v) - e(z - h * v)) / (2 * h)
+        assert abs(fd - float(g @ v)) < 1e-6 * abs(float(g @ v)) + 1e-9
+        # assembled sparse Hessian against the Hessian-vector product
+        H = d.csr(np.asarray(hessian_values(z, d.arrays, mat, 3.0, n_full=d.n_full)))
+        hv = np.asarray(hessian_vector_product(z, v, *args, n_full=d.n_full))
+        assert np.abs(H @ np.asarray(v) - hv).max() < 1e-10 * np.abs(hv).max()
+        assert abs(H - H.T).max() < 1e-10 * abs(H).max()
+
+
+def test_library_import_leaves_x64_alone():
+    import subprocess
+    import sys
+
+    code = "import softridge, jax; print(jax.config.jax_enable_x64)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"
+    assert jax.config.jax_enable_x64  # while the tests themselves run in float64

@@ -29,15 +29,16 @@ def test_derivatives_are_consistent():
     smooth = np.stack([0.05 * Y * np.sin(X), 0.1 * Y * np.exp(-X)], 1)  # moderate strain, I < I_m
     z = d.reduce(smooth, 1 + 0.1 * rng.standard_normal(d.mesh.n_vertices))
     z = jnp.asarray(z)
-    v = jnp.asarray(rng.standard_normal(z.size))
+    # a smooth direction: the FD test then probes the energy, not the tiny tip elements' curvature
+    v = jnp.asarray(d.reduce(np.stack([np.cos(X) * Y, Y * X / (1 + X)], 1), rng.standard_normal(d.mesh.n_vertices)))
     for mat in (NeoHookean(), Gent(I_m=5.0)):
         args = (d.arrays, mat, 3.0, 0.7)
         g = residual(z, *args, n_full=d.n_full)
         # gradient against a central difference of the energy
-        h = 1e-6
         e = lambda x: float(total_energy(x, *args, n_full=d.n_full))  # noqa: E731
-        fd = (e(z + h * v) - e(z - h * v)) / (2 * h)
-        assert abs(fd - float(g @ v)) < 1e-6 * abs(float(g @ v)) + 1e-9
+        fd = [(e(z + h * v) - e(z - h * v)) / (2 * h) for h in (4e-6, 2e-6)]
+        fd = (4 * fd[1] - fd[0]) / 3  # Richardson: removes the O(h²) term
+        assert abs(fd - float(g @ v)) < 1e-7 * abs(float(g @ v))
         # assembled sparse Hessian against the Hessian-vector product
         H = d.csr(np.asarray(hessian_values(z, d.arrays, mat, 3.0, n_full=d.n_full)))
         hv = np.asarray(hessian_vector_product(z, v, *args, n_full=d.n_full))

@@ -41,7 +41,7 @@ class NewtonStats:
     factorizations: int = 0
     krylov_iterations: int = 0
     times: dict = dataclasses.field(
-        default_factory=lambda: {"residual": 0.0, "assembly": 0.0, "factorization": 0.0, "solve": 0.0, "line_search": 0.0}
+        default_factory=lambda: dict.fromkeys(("residual", "assembly", "factorization", "solve", "line_search"), 0.0)
     )
     message: str = ""
 
@@ -90,7 +90,8 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
         small_step = last_step <= options.step_tol * (1.0 + np.abs(z).max())
         # Below the tolerance a step that no longer halves the residual is round-off
         # driven (ill-conditioned stiff scenes): the iterate is as converged as it gets.
-        stagnated = len(st.residual_history) > 1 and st.residual_history[-2] <= tol and rnorm > 0.5 * st.residual_history[-2]
+        previous = st.residual_history[-2] if len(st.residual_history) > 1 else np.inf
+        stagnated = previous <= tol and rnorm > 0.5 * previous
         if rnorm <= tol and (small_step or stagnated):
             st.converged = True
             st.message = "converged"

@@ -22,7 +22,7 @@ from .energy import hessian_values, hessian_vector_product, residual, strain_mar
 from .errors import SolverError
 from .material import make_material
 from .mesh import prolongate, refine
-from .newton import NewtonOptions, NewtonProblem, NewtonStats, newton
+from .newton import NewtonOptions, NewtonProblem, newton
 from .parameters import validate_parameters
 from .resolution import get_resolution, scene_mesh
 from .solution import RidgeSolution, tip_angle

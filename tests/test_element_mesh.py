@@ -58,7 +58,7 @@ def test_scene_mesh_grading(s):
     first = {}
     size = m.element_sizes()
     worst = 1.0
-    for e, o in zip(inv[shared], owner[shared]):
+    for e, o in zip(inv[shared], owner[shared], strict=True):
         if e in first:
             a, b = size[first[e]], size[o]
             worst = max(worst, a / b, b / a)

@@ -35,7 +35,9 @@ def test_derivatives_are_consistent():
         args = (d.arrays, mat, 3.0, 0.7)
         g = residual(z, *args, n_full=d.n_full)
         # gradient against a central difference of the energy
-        e = lambda x: float(total_energy(x, *args, n_full=d.n_full))  # noqa: E731
+        def e(x, args=args):
+            return float(total_energy(x, *args, n_full=d.n_full))
+
         fd = [(e(z + h * v) - e(z - h * v)) / (2 * h) for h in (4e-6, 2e-6)]
         fd = (4 * fd[1] - fd[0]) / 3  # Richardson: removes the O(h²) term
         assert abs(fd - float(g @ v)) < 1e-7 * abs(float(g @ v))

@@ -49,10 +49,7 @@ class Discretization:
     arrays: MeshArrays
     n_full: int
     free: np.ndarray  # full index of each reduced unknown
-    n_displacement_free: int
-    # Hessian pattern: element/edge Hessian entries → CSR data positions
-    hess_keep: np.ndarray  # indices into the flattened element+edge Hessian entries
-    hess_slot: np.ndarray  # CSR data slot of each kept entry
+    # CSR pattern of the reduced Hessian (the entry → slot map lives in ``arrays``)
     csr_indices: np.ndarray
     csr_indptr: np.ndarray
 
@@ -149,9 +146,6 @@ def discretize(mesh: Mesh) -> Discretization:
         arrays=arrays,
         n_full=n_full,
         free=free,
-        n_displacement_free=int(np.sum(free < 2 * nn)),
-        hess_keep=keep,
-        hess_slot=slot,
         csr_indices=csr_indices,
         csr_indptr=csr_indptr,
     )

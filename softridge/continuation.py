@@ -13,6 +13,7 @@ from typing import Callable
 import numpy as np
 
 from .errors import SolverError
+from .linsolve import Factorization
 from .newton import NewtonOptions, NewtonStats, newton
 
 
@@ -55,8 +56,6 @@ def continuation(
         trial_load = min(target, load + step)
         problem = make_problem(trial_load)
         if factor is None:  # tangent at rest needs the Hessian there
-            from .linsolve import Factorization
-
             factor = Factorization(problem.hessian(z), newton_options.backend)
             stats.factorizations += 1
         z_pred = z + (trial_load - load) * factor.solve(tangent_rhs)

@@ -49,6 +49,7 @@ class NewtonStats:
         self.iterations += other.iterations
         self.residual_history += other.residual_history
         self.step_history += other.step_history
+        self.step_lengths += other.step_lengths
         self.factorizations += other.factorizations
         self.krylov_iterations += other.krylov_iterations
         for k, v in other.times.items():

@@ -189,11 +189,15 @@ def _chord_angles(mesh: Mesh, u: np.ndarray, count: int):
     return 2.0 * np.degrees(np.arctan2(rel[:, 0], -rel[:, 1])), d
 
 
-def _physical_gradients(mesh: Mesh, tri: np.ndarray, local: np.ndarray) -> np.ndarray:
+def _affine(mesh: Mesh, tri: np.ndarray):
+    """First vertex and Jacobian ∂X/∂(ξ, η) of the affine map of each triangle."""
     v = mesh.nodes[mesh.elements[tri, :3]]
-    J = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]], axis=-1)
-    Jinv = np.linalg.inv(J)
-    return np.einsum("pak,pkd->pad", p2_gradients(local), Jinv)
+    return v[:, 0], np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]], axis=-1)
+
+
+def _physical_gradients(mesh: Mesh, tri: np.ndarray, local: np.ndarray) -> np.ndarray:
+    _, J = _affine(mesh, tri)
+    return np.einsum("pak,pkd->pad", p2_gradients(local), np.linalg.inv(J))
 
 
 def _locate(mesh: Mesh, pts: np.ndarray):
@@ -211,9 +215,8 @@ def _locate(mesh: Mesh, pts: np.ndarray):
     if np.any(tri < 0):
         bad = pts[tri < 0][0]
         raise ValueError(f"point {tuple(bad)} lies outside the reference domain [0, W] × [0, 1]")
-    v = mesh.nodes[mesh.elements[tri, :3]]
-    J = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]], axis=-1)
-    local = np.linalg.solve(J, (pts - v[:, 0])[..., None])[..., 0]
+    origin, J = _affine(mesh, tri)
+    local = np.linalg.solve(J, (pts - origin)[..., None])[..., 0]
     return tri, local
 
 

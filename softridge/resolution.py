@@ -34,6 +34,7 @@ PRESETS = {
     "fine": Resolution("fine", 2, 2.0, 1.5, 16.0, 3),
 }
 RESOLUTIONS = tuple(PRESETS)
+TIP_SIZE_CAP = 1e-2  # largest final tip element, units of H (thin layers)
 
 
 def get_resolution(resolution) -> Resolution:
@@ -49,21 +50,39 @@ def ridge_width(params: RidgeParameters) -> float:
     return max(1.0, (params.s / 3.0) ** 0.25) * max(1.0, params.gamma_ratio)
 
 
+def tip_element_size(params: RidgeParameters, res: Resolution) -> float:
+    """Smallest element at the contact line on the final level, in units of H.
+
+    The tip region is self-similar below the elastocapillary length γ_s/G = s H, so
+    the grading reaches tip_fraction·s. Thin layers stop at TIP_SIZE_CAP·H: finer tip
+    rings change h_r by < 1e-5 there (s = 300: 9e-6 between 1e-4 H and 1e-1 H) but
+    make the surface-tension-dominated tip elements (s/h ≫ 1) stiff for Newton.
+    """
+    return res.tip_fraction * min(params.s, TIP_SIZE_CAP / res.tip_fraction)
+
+
+def elements_across(params: RidgeParameters, res: Resolution) -> int:
+    """Elements across the layer thickness: thin layers shear strongly (the ridge's
+    volume is drawn in sideways, u_X ≫ H at s ≥ 1e3), which needs more of them."""
+    return math.ceil(res.elements_per_arm * max(1.0, (params.s / 100.0) ** 0.25))
+
+
 def scene_mesh(params: RidgeParameters, res: Resolution) -> Mesh:
     """The base (level-0) mesh of a scene."""
     # The final level has elements 2^refinements smaller than the base.
-    rho_min = res.tip_fraction * min(params.s, 1.0) * 2.0**res.refinements / math.sqrt(2.0)
+    rho_min = tip_element_size(params, res) * 2.0**res.refinements / math.sqrt(2.0)
     rho_min = min(rho_min, 0.05)
     ell = ridge_width(params)
     W = res.width_factor * ell
     dx = 1.0 - 1.0 / res.ring_ratio  # continue from the last ring's radial spacing
+    M = elements_across(params, res)
     # Across the ridge (X < 3ℓ) the columns stay as wide as the layer's elements are
     # tall (near-square elements), then grow freely towards the clamped wall.
-    cap = 1.0 / res.elements_per_arm
+    cap = 1.0 / M
     widths, x = [], 1.0
     while x < W:
         far = x > 3.0 * ell
         dx = dx * res.column_growth if far else min(dx * res.column_growth, cap)
         widths.append(dx)
         x += dx
-    return graded_mesh(rho_min, res.ring_ratio, res.elements_per_arm, np.array(widths))
+    return graded_mesh(rho_min, res.ring_ratio, M, np.array(widths))

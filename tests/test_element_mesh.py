@@ -47,7 +47,7 @@ def test_scene_mesh_grading(s):
     m = scene_mesh(validate_parameters(s, 120.0), res)
     for _ in range(res.refinements):
         m = refine(m)
-    assert m.min_tip_element_size() <= 1e-4 * s
+    assert m.min_tip_element_size() <= 1e-4 * s * (1 + 1e-12)  # thin layers sit at the bound
     # smooth size transition: neighbours (sharing an edge) differ in size by < 3×
     tri = m.triangles
     pairs = np.sort(tri[:, [[0, 1], [1, 2], [2, 0]]], axis=-1).reshape(-1, 2)

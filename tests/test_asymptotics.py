@@ -1,0 +1,192 @@
+"""Eq. (epsilonasymptotic) against a direct quadrature of the definitions.
+
+The paper obtained eq. (epsilonasymptotic) with Mathematica; here it is checked
+independently. Travelling wave g = 𝒢(X − Ut, Y); with t̄ = t/λ and only the
+time-dependent part G t̄^{-n}/Γ(1−n) of ψ (eq. CT_fourier), the change of variables
+X̂ = X − Ut, X̃ = X − Ut' of eq. (P_psi) turns eq. (sigmacurvilinear) into
+
+    σ^ij(X̂) = c ∫_{X̂}^∞ dX̃ (X̃ − X̂)^{-n} 𝒢^ij′(X̃),   c = G (Uλ)ⁿ / Γ(1−n),
+
+[so that ½ σ^ij ġ_ij with ġ_ij = −U 𝒢_ij′(X̂) is eq. (dissipation_fin_dim)], and at
+a material point σ̇^ij = −U ∂σ^ij/∂X̂, so eq. (epsilon_def) reads
+
+    ε(X̂) = −½ g_ij σ̇^ij = (U/2) c 𝒢_ij(X̂) ∫_0^∞ du u^{-n} 𝒢^ij″(X̂ + u).
+
+Both routes below (this one, and ε = 𝒫 − D𝒲/Dt with 𝒲 = ½ g_ij σ^ij, eqs.
+neoHookean/split) use the fold map rebuilt here from its definition, differentiated
+by JAX, and scipy's QUADPACK with the algebraic weight u^{-n} at the endpoint.
+"""
+
+import math
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from softridge import asymptotics as asy
+
+# Dimensional parameters, deliberately not 1, to exercise the unit conversion.
+G, LAM, U, H, S = 1.7, 2.3, 0.37, 0.8, 0.6  # s = γ_s/(GH)
+GAMMA_S = S * G * H
+
+
+def _deformed(XY, b):
+    """Fold map from its definition: (r, φ) = (R/√b, b(Φ + π/2) − π/2), Y < 0."""
+    R, Phi = jnp.hypot(XY[0], XY[1]), jnp.arctan2(XY[1], XY[0])
+    r, phi = R / jnp.sqrt(b), b * (Phi + jnp.pi / 2) - jnp.pi / 2
+    return jnp.stack([r * jnp.cos(phi), r * jnp.sin(phi)])
+
+
+def _metrics(X, Y, b):
+    F = jax.jacfwd(_deformed)(jnp.stack([X, Y]), b)
+    C = F.T @ F
+    return C, jnp.linalg.inv(C)
+
+
+def _d_dX(f, k):
+    for _ in range(k):
+        f = jax.jacfwd(f, argnums=0)
+    return f
+
+
+_cov = jax.jit(lambda X, Y, b: _metrics(X, Y, b)[0])
+_cov_1 = jax.jit(_d_dX(lambda X, Y, b: _metrics(X, Y, b)[0], 1))
+_con_1 = jax.jit(_d_dX(lambda X, Y, b: _metrics(X, Y, b)[1], 1))
+_con_2 = jax.jit(_d_dX(lambda X, Y, b: _metrics(X, Y, b)[1], 2))
+
+
+def _memory(f, Xh, Y, n):
+    """∫_0^∞ u^{-n} f(X̂ + u) du: algebraic weight on [0, |Y|] (f analytic there, its
+    nearest singularities are X̃ = ±i|Y|), a plain panel over the core (split where X̃
+    passes the tip), and QUADPACK's infinite-interval rule for the ~u^{-1-n} tail."""
+    opts = dict(epsabs=0.0, epsrel=1e-11, limit=400)
+    a, L = abs(Y), abs(Y) + 40.0 * math.hypot(Xh, Y)
+    head = quad(lambda u: f(Xh + u), 0.0, a, weight="alg", wvar=(-n, 0.0), **opts)[0]
+    pts = [-Xh] if a < -Xh < L else None
+    core = quad(lambda u: u**-n * f(Xh + u), a, L, points=pts, **opts)[0]
+    tail = quad(lambda u: u**-n * f(Xh + u), L, np.inf, **opts)[0]
+    return head + core + tail
+
+
+def _eps_numeric(R, Phi, theta, n):
+    """Dimensional ε = (U/2) c 𝒢_ij(X̂) ∫ u^{-n} 𝒢^ij″(X̂+u) du at R, Φ (R, X̂, Y dimensional)."""
+    b = theta / 180.0
+    Xh, Y = R * math.cos(Phi), R * math.sin(Phi)
+    Ch = np.asarray(_cov(Xh, Y, b))
+    integral = _memory(lambda x: float(np.sum(Ch * np.asarray(_con_2(x, Y, b)))), Xh, Y, n)
+    c = G * (U * LAM) ** n / math.gamma(1.0 - n)
+    return 0.5 * U * c * integral
+
+
+def _eps_split(R, Phi, theta, n, h=0.005):
+    """ε = 𝒫 − D𝒲/Dt = 𝒫 + U 𝒲′(X̂): first derivatives of the metric only, 𝒲′ by a
+    five-point stencil (relative error ~ 1e-8 at h = 0.005)."""
+    b = theta / 180.0
+    Xh, Y = R * math.cos(Phi), R * math.sin(Phi)
+    c = G * (U * LAM) ** n / math.gamma(1.0 - n)
+
+    def stress_contracted(Xp, weight):  # weight_ij σ^ij(Xp)
+        return c * _memory(lambda x: float(np.sum(weight * np.asarray(_con_1(x, Y, b)))), Xp, Y, n)
+
+    P = -0.5 * U * stress_contracted(Xh, np.asarray(_cov_1(Xh, Y, b)))
+    W = {k: 0.5 * stress_contracted(Xh + k * h * R, np.asarray(_cov(Xh + k * h * R, Y, b))) for k in (-2, -1, 1, 2)}
+    dW = (W[-2] - 8 * W[-1] + 8 * W[1] - W[2]) / (12 * h * R)
+    return P + U * dW
+
+
+def _to_library_units(eps, theta, n):
+    """ε / [(Uγ/H²)(U/U*)ⁿ], U* = γ_s/(Gλ), γ = 2 cos(θ_S/2) γ_s (eqs. alpha_def, theta_s)."""
+    gamma = 2.0 * math.cos(math.radians(theta) / 2.0) * GAMMA_S
+    u_star = GAMMA_S / (G * LAM)
+    return eps / ((U * gamma / H**2) * (U / u_star) ** n)
+
+
+def _paper_formula(R, Phi, theta, n):
+    """Eq. (epsilonasymptotic) typed in literally (dimensional)."""
+    b = theta / 180.0
+    return (
+        0.5 * G * LAM**n * (b * b - 1.0) ** 2 / b**2
+        * math.pi * n * (n + 1) / (math.gamma(1.0 - n) * math.sin(n * math.pi))
+        * math.sin(Phi) * math.sin(n * Phi) * (U / R) ** (n + 1)
+    )  # fmt: skip
+
+
+CASES = [(t, n) for t in (120.0, 82.8) for n in (0.25, 0.5)]
+POINTS = [(R, Phi) for R in (1e-3, 1e-2) for Phi in (-0.5, -1.0, -2.0, -2.8)]
+
+
+@pytest.mark.parametrize("theta,n", CASES)
+def test_quadrature_matches_closed_form(theta, n):
+    worst = 0.0
+    for R, Phi in POINTS:
+        num = _eps_numeric(R, Phi, theta, n)
+        assert num > 0.0
+        lib = float(asy.epsilon_asymptotic(R / H, Phi, theta, n, S))
+        dim = float(asy.epsilon_asymptotic_dimensional(R, Phi, theta, n, G, LAM, U))
+        paper = _paper_formula(R, Phi, theta, n)
+        assert dim == pytest.approx(paper, rel=1e-12)
+        worst = max(worst, abs(num / dim - 1.0), abs(_to_library_units(num, theta, n) / lib - 1.0))
+    assert worst < 1e-6, worst
+
+
+@pytest.mark.parametrize("theta,n", [(120.0, 0.25), (82.8, 0.5)])
+def test_power_minus_stored_energy_rate(theta, n):
+    for R, Phi in [(1e-2, -2.0), (1e-3, -0.5)]:
+        ref = float(asy.epsilon_asymptotic_dimensional(R, Phi, theta, n, G, LAM, U))
+        assert _eps_split(R, Phi, theta, n) == pytest.approx(ref, rel=1e-6)
+
+
+def test_fold_map_gradient_and_metric():
+    rng = np.random.default_rng(0)
+    X, Y = rng.normal(size=7), -rng.uniform(0.1, 2.0, size=7)
+    for theta in (120.0, 82.8, 179.4):
+        b = theta / 180.0
+        F = asy.fold_map_deformation_gradient(X, Y, theta)
+        C, Ci = asy.fold_map_metric(X, Y, theta)
+        F_ref = jax.vmap(jax.jacfwd(_deformed), (1, None))(jnp.stack([X, Y]), b)
+        np.testing.assert_allclose(F, F_ref, atol=1e-13)
+        np.testing.assert_allclose(C, np.swapaxes(F_ref, -1, -2) @ F_ref, atol=1e-13)
+        np.testing.assert_allclose(C @ Ci, np.broadcast_to(np.eye(2), C.shape), atol=1e-13)
+        np.testing.assert_allclose(np.linalg.det(F), 1.0, atol=1e-13)
+        x, y = asy.fold_map(X, Y, theta)
+        np.testing.assert_allclose(np.stack([x, y], -1), jax.vmap(_deformed, (1, None))(jnp.stack([X, Y]), b))
+        np.testing.assert_allclose(C, asy.fold_map_metric(10 * X, 10 * Y, theta)[0], atol=1e-13)  # degree 0
+    # free surface Y = 0: the flanks Φ = 0 and Φ = −π open up to the solid angle θ_S
+    x, y = asy.fold_map(np.array([1.0, -1.0]), np.array([0.0, 0.0]), 120.0)
+    opening = abs(math.atan2(y[0], x[0]) - math.atan2(y[1], x[1]))
+    assert opening == pytest.approx(math.radians(120.0), rel=1e-14)
+
+
+def test_epsilon_nonnegative_and_zero_on_surface():
+    Phi = np.linspace(-math.pi, 0.0, 401)
+    for n in (0.05, 0.25, 0.5, 0.9):
+        A = np.asarray(asy.epsilon_angular(Phi, n))
+        assert np.all(A[1:-1] > 0.0)
+        assert abs(A[0]) < 1e-15 and A[-1] == 0.0
+        for theta in (30.0, 82.8, 120.0, 179.4):
+            assert np.all(np.asarray(asy.epsilon_asymptotic(0.01, Phi[1:-1], theta, n, S)) > 0.0)
+
+
+def test_radial_exponent():
+    R = np.array([1e-4, 1e-3, 1e-2, 1e-1])
+    for n in (0.25, 0.5):
+        e = np.asarray(asy.epsilon_asymptotic(R, -2.0, 120.0, n, S))
+        np.testing.assert_allclose(np.diff(np.log(e)) / np.diff(np.log(R)), -(1.0 + n), rtol=1e-12)
+
+
+def test_vanishes_at_180_like_b2_minus_1_squared():
+    assert float(asy.epsilon_asymptotic(0.01, -2.0, 180.0, 0.25, S)) == 0.0
+    thetas = np.array([179.0, 179.9, 179.99])
+    b = thetas / 180.0
+    ratio = np.asarray(asy.epsilon_prefactor(thetas, 0.25)) / (b * b - 1.0) ** 2
+    np.testing.assert_allclose(ratio, 0.5 * math.gamma(2.25) / b**2, rtol=1e-9)
+
+
+def test_grad_in_n_matches_finite_differences():
+    for theta, n in CASES:
+        f = lambda m, theta=theta: asy.epsilon_asymptotic(3e-3, -1.7, theta, m, S)  # noqa: E731
+        h = 1e-5
+        fd = (f(n + h) - f(n - h)) / (2 * h)
+        assert float(jax.grad(f)(n)) == pytest.approx(float(fd), rel=1e-8)

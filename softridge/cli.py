@@ -1,4 +1,4 @@
-"""Command line: ``softridge ridge --s 1 --theta 120 [...]``."""
+"""Command line: ``softridge ridge|beta|linear --s S --theta DEG [...]``."""
 
 from __future__ import annotations
 
@@ -24,7 +24,63 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
     r.add_argument("--out", type=Path, default=None,
                    help="write OUT.json (numbers and surface profile), OUT.png (profile), OUT.npz (full solution)")
+    b = sub.add_parser("beta", help="dissipation factor β of the translated ridge (eq. beta_num)")
+    b.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) > 0")
+    b.add_argument("--theta", type=float, required=True, help="solid angle θ_S in degrees, in (0, 180)")
+    b.add_argument("--n", type=float, nargs="+", required=True, help="Chasset–Thirion exponent(s) in (0, 1)")
+    b.add_argument("--model", choices=MODELS, default="neo-hookean")
+    b.add_argument("--Im", type=float, default=None, help="Gent's I_m > 0 (model gent only)")
+    b.add_argument("--resolution", choices=RESOLUTIONS, default="default")
+    b.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
+    lin = sub.add_parser("linear", help="linear (small-deformation) theory: β̂, β̂_∞, h_r")
+    lin.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) > 0")
+    lin.add_argument("--n", type=float, required=True, help="Chasset–Thirion exponent in (0, 1)")
+    lin.add_argument("--theta", type=float, required=True, help="solid angle θ_S in degrees, in (0, 180)")
+    lin.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
     return p
+
+
+def _beta(args) -> int:
+    from . import enable_x64
+    from .beta import beta
+    from .dissipation import validate_n
+    from .parameters import validate_parameters
+
+    validate_parameters(args.s, args.theta, args.model, args.Im)
+    for n in args.n:
+        validate_n(n)
+    enable_x64()
+    res = beta(args.s, args.theta, args.n, model=args.model, I_m=args.Im, resolution=args.resolution)
+    for n, b, bl, e in zip(res.n, res.beta, res.beta_linear, res.error_estimate, strict=True):
+        print(f"n = {n:g}:  β = {b:.6g} (± {e:.1e})   linear β̂ = {bl:.6g}")
+    print(f"h_r/H = {res.solution.ridge_height:.6g};  solve {res.solve_time:.2f} s, β {res.wall_time:.2f} s")
+    if args.json:
+        print(json.dumps(res.summary()))
+    return 0
+
+
+def _linear(args) -> int:
+    from . import enable_x64, linear
+    from .dissipation import validate_n
+    from .parameters import validate_parameters
+
+    p = validate_parameters(args.s, args.theta)
+    validate_n(args.n)
+    enable_x64()
+    g = p.gamma_ratio
+    out = {
+        "s": p.s,
+        "theta_s_deg": p.theta_s,
+        "n": args.n,
+        "gamma_ratio": g,
+        "beta_hat": float(linear.beta_hat(p.s, args.n, g)),
+        "beta_hat_inf": float(linear.beta_hat_inf(args.n, g)),
+        "ridge_height": float(linear.ridge_height(p.s, g)),
+    }
+    print(f"β̂ = {out['beta_hat']:.8g}   β̂_∞ = {out['beta_hat_inf']:.8g}   h_r/H = {out['ridge_height']:.8g}")
+    if args.json:
+        print(json.dumps(out))
+    return 0
 
 
 def _ridge(args) -> int:
@@ -60,7 +116,7 @@ def main(argv=None) -> int:
 
     args = _parser().parse_args(argv)
     try:
-        return _ridge(args)
+        return {"ridge": _ridge, "beta": _beta, "linear": _linear}[args.command](args)
     except ValueError as err:
         print(f"softridge: error: {err}", file=sys.stderr)
         return 2

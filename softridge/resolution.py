@@ -34,7 +34,7 @@ PRESETS = {
     "fine": Resolution("fine", 2, 2.0, 1.5, 16.0, 3),
 }
 RESOLUTIONS = tuple(PRESETS)
-TIP_SIZE_CAP = 1e-2  # largest final tip element, units of H (thin layers)
+TIP_SIZE_CAP = 1e-3  # largest final tip element, units of H (thin layers)
 
 
 def get_resolution(resolution) -> Resolution:

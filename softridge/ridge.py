@@ -108,11 +108,13 @@ def solve_ridge(
         raise
     heights = [_ridge_height(disc, z)]
     dofs = [disc.n_dofs]
+    previous = None
     for _ in range(res.refinements):
         t0 = time.perf_counter()
         fine = discretize(refine(disc.mesh))
         u, p = disc.expand(z)
-        z0 = fine.reduce(*prolongate(disc.mesh, fine.mesh, u, p))
+        previous, p0 = prolongate(disc.mesh, fine.mesh, u, p)
+        z0 = fine.reduce(previous, p0)
         timings["mesh"] += time.perf_counter() - t0
         z, st, factor = newton(newton_problem(fine, material, params.s, load), z0, newton_options)
         stats.merge(st)
@@ -155,6 +157,7 @@ def solve_ridge(
         level_dofs=tuple(dofs),
         timings=timings | {"factorizations": stats.factorizations, "krylov_iterations": stats.krylov_iterations},
         continuation_loads=tuple(rec.loads),
+        previous_displacement=previous,
     )
 
 

@@ -42,6 +42,9 @@ class RidgeSolution:
     level_dofs: tuple = ()
     timings: dict = dataclasses.field(default_factory=dict)
     continuation_loads: tuple = ()
+    # the next-coarser level's displacement, interpolated exactly onto ``mesh``: any
+    # derived quantity (β) evaluated on both gives its own discretisation error estimate
+    previous_displacement: np.ndarray | None = None
 
     # ---- derived quantities
     @property
@@ -135,6 +138,7 @@ class RidgeSolution:
             surface_edges=self.mesh.surface_edges,
             displacement=self.displacement,
             pressure=self.pressure,
+            **({} if self.previous_displacement is None else {"previous_displacement": self.previous_displacement}),
         )
         return path
 
@@ -164,6 +168,7 @@ class RidgeSolution:
                 level_dofs=tuple(meta["level_dofs"]),
                 timings=meta["timings_s"],
                 continuation_loads=tuple(meta["continuation_loads"]),
+                previous_displacement=f["previous_displacement"] if "previous_displacement" in f else None,
             )
 
 

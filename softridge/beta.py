@@ -1,0 +1,111 @@
+"""`beta`: the dissipation factor β(s, θ_S, n[, I_m]) of eq. (definitionbeta), with
+linear theory beside it and an error estimate.
+
+One static solve serves any number of n (the sampling and the metric are reused);
+pass ``solution=`` to reuse a solve you already have.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+
+from . import linear
+from .dissipation import SAMPLINGS, beta_from_displacement, get_sampling, line_sampling, validate_n
+from .ridge import solve_ridge
+from .solution import RidgeSolution
+
+
+@dataclasses.dataclass(frozen=True)
+class BetaResult:
+    """β for each n, with the linear theory at the same s, n, γ/γ_s.
+
+    ``error_estimate`` = |β_L − β_{L−1}| (static solution one level coarser, same
+    sampling) + |β − β(coarser sampling)|.
+    """
+
+    n: tuple
+    beta: tuple
+    beta_linear: tuple
+    beta_hat_inf: tuple
+    error_estimate: tuple
+    s: float
+    theta_s: float
+    wall_time: float  # β from the solution (the static solve excluded)
+    solve_time: float  # the static solve (0 when a solution was given)
+    solution: RidgeSolution = dataclasses.field(repr=False, compare=False)
+
+    def summary(self) -> dict:
+        one = len(self.n) == 1
+        pick = (lambda v: v[0]) if one else list
+        return {
+            "s": self.s,
+            "theta_s_deg": self.theta_s,
+            "n": pick(self.n),
+            "beta": pick(self.beta),
+            "beta_linear": pick(self.beta_linear),
+            "beta_hat_inf": pick(self.beta_hat_inf),
+            "error_estimate": pick(self.error_estimate),
+            "wall_time_s": self.wall_time + self.solve_time,
+            "beta_time_s": self.wall_time,
+            "solve_time_s": self.solve_time,
+            "ridge_height": self.solution.ridge_height,
+            "resolution": self.solution.resolution,
+        }
+
+
+def beta(s, theta_s, n, model="neo-hookean", I_m=None, *, solution: RidgeSolution | None = None,
+         resolution="default", sampling=None) -> BetaResult:
+    """Dissipation factor β of eq. (beta_num) for one scene and one or several n ∈ (0, 1).
+
+    ``solution`` (a RidgeSolution of the same s, θ_S, model) skips the static solve.
+    ``sampling`` defaults to the preset named like the solution's resolution.
+    """
+    ns = tuple(validate_n(v) for v in np.atleast_1d(n))
+    if solution is None:
+        t0 = time.perf_counter()
+        solution = solve_ridge(s, theta_s, model=model, I_m=I_m, resolution=resolution)
+        solve_time = time.perf_counter() - t0
+    else:
+        p = solution.parameters
+        if not (np.isclose(p.s, s) and np.isclose(p.theta_s, theta_s) and p.model == model):
+            raise ValueError(f"solution is for s={p.s}, theta_s={p.theta_s}, model={p.model!r}, "
+                             f"not for s={s}, theta_s={theta_s}, model={model!r}")
+        solve_time = 0.0
+    t0 = time.perf_counter()
+    if sampling is None:  # the sampling preset named like the solution's resolution
+        sampling = solution.resolution if solution.resolution in SAMPLINGS else "default"
+    smp = get_sampling(sampling)
+    ls = line_sampling(solution, smp)
+    coarse = dataclasses.replace(smp, lines=smp.lines // 2 + smp.lines // 2 % 2, points=smp.points // 2)
+    ls_coarse = line_sampling(solution, coarse)
+    g = solution.parameters.gamma_ratio
+    s = solution.s
+    values, errors = [], []
+    for nv in ns:
+        b = float(beta_from_displacement(solution.displacement, ls, s, g, nv)[0])
+        if not np.isfinite(b):
+            raise FloatingPointError(f"β is not finite for n = {nv}; the static solution may be unconverged")
+        err = abs(b - float(beta_from_displacement(solution.displacement, ls_coarse, s, g, nv)[0]))
+        if solution.previous_displacement is not None:
+            err += abs(b - float(beta_from_displacement(solution.previous_displacement, ls, s, g, nv)[0]))
+        else:
+            err = float("nan")
+        values.append(b)
+        errors.append(err)
+    wall = time.perf_counter() - t0
+    nn = np.array(ns)
+    return BetaResult(
+        n=ns,
+        beta=tuple(values),
+        beta_linear=tuple(float(v) for v in np.atleast_1d(linear.beta_hat(s, nn, g))),
+        beta_hat_inf=tuple(float(v) for v in np.atleast_1d(linear.beta_hat_inf(nn, g))),
+        error_estimate=tuple(errors),
+        s=s,
+        theta_s=solution.theta_s,
+        wall_time=wall,
+        solve_time=solve_time,
+        solution=solution,
+    )

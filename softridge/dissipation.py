@@ -1,0 +1,294 @@
+"""Dissipation of the translated static ridge: power density α, D𝒲/Dt, ε and β.
+
+The travelling-wave power density (eq. localwork_nondim) on a line of constant Y is
+
+    α(X) = −½ (γ_s/γ) s^{n−1}/Γ(1−n) · 𝒢_ij′(X) S^{ij}(X),
+    S^{ij}(X) = ∫_X^∞ (X̃ − X)^{−n} 𝒢^{ij}′(X̃) dX̃,
+
+with 𝒢_ij = C_ij = (FᵀF)_ij and 𝒢^{ij} = (C⁻¹)^{ij} of the static solution, mirrored to
+X < 0 (C₁₁, C₂₂ even, C₁₂ odd). β (eq. beta_num) integrates α over the layer. With the
+conformation energy 𝒲 = ½ g_ij σ^{ij} (eqs. neoHookean, split) the same prefactor gives
+D𝒲/Dt = −½·pref·(𝒢_ij S^{ij})′ and ε = α − D𝒲/Dt = ½·pref·𝒢_ij S^{ij}′ (eq. epsilon_def).
+
+Discretisation (one idea per step):
+  * sampling: lines at depths d = 1 − Y spaced geometrically from a few tip elements to
+    the bottom; on each, points geometric in |X| from d/8 to the wall, so that every
+    line resolves its own distance to the tip (ε ~ R^{−(1+n)}, eq. epsilonasymptotic);
+  * C and C⁻¹ are sampled from the P2 solution (F inside the element that holds the
+    point — an exact linear map of the nodal displacements, so β is differentiable in
+    them) and interpolated linearly in X between samples: 𝒢′ is constant per interval;
+  * the double integral over X̃ > X is then exact for the kernel (product integration):
+    each pair of intervals gets the closed-form weight of (X̃ − X)^{−n}; well-separated
+    pairs use a 2×2 Gauss rule instead, which avoids the cancellation of the closed form;
+  * Y: Simpson in ln d, plus the part above the first line from its d^{−n} law.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from functools import partial
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .element import p2_values
+from .solution import RidgeSolution, _locate
+
+_GL2 = (np.array([0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0)]), np.array([0.5, 0.5]))
+_FAR = 8.0  # a pair of intervals is "far" when the gap exceeds this many interval lengths
+
+
+@dataclasses.dataclass(frozen=True)
+class Sampling:
+    """Sample lines and points of the travelling-wave integral."""
+
+    lines: int = 48  # number of depth intervals (even: Simpson)
+    points: int = 160  # samples per half line
+    first_depth: float = 4.0  # first line at this many final tip elements below the surface
+
+
+SAMPLINGS = {
+    "coarse": Sampling(32, 100),
+    "default": Sampling(48, 160),
+    "fine": Sampling(72, 240),
+}
+
+
+def get_sampling(sampling) -> Sampling:
+    if isinstance(sampling, Sampling):
+        return sampling
+    if sampling not in SAMPLINGS:
+        raise ValueError(f"sampling must be one of {tuple(SAMPLINGS)}, got {sampling!r}")
+    return SAMPLINGS[sampling]
+
+
+def validate_n(n, allow_zero: bool = False) -> float:
+    try:
+        x = float(n)
+    except (TypeError, ValueError):
+        raise ValueError(f"n (Chasset–Thirion exponent) must be a real number, got {n!r}") from None
+    ok = (0.0 <= x < 1.0) if allow_zero else (0.0 < x < 1.0)
+    if not (math.isfinite(x) and ok):
+        rng = "[0, 1) (n = 0: elastic power density only)" if allow_zero else "the open interval (0, 1)"
+        raise ValueError(f"n must lie in {rng}, got {n!r}")
+    return x
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class LineSampling:
+    """Where the metric is sampled, and the linear map from nodal u to F there."""
+
+    depths: np.ndarray  # (L,) d = 1 − Y of each line
+    y_weights: np.ndarray  # (L,) quadrature weights in Y (Simpson in ln d)
+    X: np.ndarray  # (L, P) sample abscissae X ≥ 0, increasing (P = points + 1)
+    nodes: np.ndarray  # (L·P, 6) P2 nodes of the element holding each sample
+    values: np.ndarray  # (L·P, 6) N_a at each sample (interpolates the recovered F)
+    recovery: "Recovery"
+    first_depth: float
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Recovery:
+    """Nodal recovery of F: the P2 gradient is discontinuous across element edges, so
+    𝒢′ of the raw field carries spurious jumps; averaging F at every P2 node over the
+    elements that share it (area-weighted) and interpolating with P2 gives a continuous
+    F — a fixed linear map of the nodal displacements."""
+
+    elements: np.ndarray  # (ne, 6)
+    node_grads: np.ndarray  # (ne, 6, 6, 2): ∂N_b/∂X at local node a of element e
+    weights: np.ndarray  # (ne·6,) area weight / Σ over the node's elements
+    n_nodes: int
+
+    def nodal_F(self, u):
+        g = jnp.einsum("ebi,eabj->eaij", u[self.elements], self.node_grads)  # (ne, 6, 2, 2)
+        g = g.reshape(-1, 2, 2) * self.weights[:, None, None]
+        return jnp.eye(2) + jax.ops.segment_sum(g, self.elements.reshape(-1), num_segments=self.n_nodes)
+
+
+def recovery(mesh) -> Recovery:
+    from .element import p2_gradients
+
+    ref_nodes = np.array([[0, 0], [1, 0], [0, 1], [0.5, 0], [0.5, 0.5], [0, 0.5]], float)
+    dN = p2_gradients(ref_nodes)  # (6 nodes, 6 functions, 2)
+    v = mesh.nodes[mesh.elements[:, :3]]
+    J = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]], axis=-1)  # (ne, 2, 2)
+    grads = np.einsum("abk,ekd->eabd", dN, np.linalg.inv(J))
+    area = 0.5 * np.abs(np.linalg.det(J))
+    w = np.repeat(area, 6)
+    total = np.bincount(mesh.elements.reshape(-1), weights=w, minlength=mesh.n_nodes)
+    return Recovery(mesh.elements, grads, w / total[mesh.elements.reshape(-1)], mesh.n_nodes)
+
+
+def line_sampling(solution: RidgeSolution, sampling="default", depths=None) -> LineSampling:
+    """Sample lines for ``solution``; ``depths`` overrides the line depths (then the Y
+    weights are meaningless and only fields, not β, should be taken)."""
+    smp = get_sampling(sampling)
+    mesh = solution.mesh
+    W = mesh.width
+    tip = mesh.min_tip_element_size()
+    d0 = min(smp.first_depth * tip, 0.05)
+    if depths is None:
+        t = np.linspace(0.0, 1.0, smp.lines + 1)
+        depths = d0 ** (1.0 - t)  # geometric from d0 to 1
+        h = math.log(1.0 / d0) / smp.lines
+        simpson = np.ones(smp.lines + 1)
+        simpson[1:-1:2], simpson[2:-1:2] = 4.0, 2.0
+        y_weights = simpson * h / 3.0 * depths  # dY = d · d(ln d)
+    else:
+        depths = np.asarray(depths, float)
+        y_weights = np.full(depths.shape, np.nan)
+    x0 = depths / 8.0
+    j = np.arange(smp.points)[None, :] / (smp.points - 1)
+    X = np.concatenate([np.zeros((depths.size, 1)), x0[:, None] * (W / x0[:, None]) ** j], axis=1)
+    # keep samples strictly inside the domain (point location on its boundary is ambiguous)
+    Xc = np.clip(X, 1e-14 * W, W * (1.0 - 1e-12))
+    Yc = np.clip(1.0 - depths, 1e-12, 1.0 - 1e-15)
+    pts = np.stack([Xc.ravel(), np.repeat(Yc, X.shape[1])], axis=1)
+    tri, local = _locate(mesh, pts)
+    return LineSampling(depths, y_weights, X, mesh.elements[tri], p2_values(local), recovery(mesh), d0)
+
+
+def metric_on_lines(u, ls: LineSampling):
+    """C = FᵀF and C⁻¹ on the full lines X ∈ [−W, W]: (X_full, C, Cinv), C: (L, 2P−1, 2, 2)."""
+    u = jnp.asarray(u)
+    F = jnp.einsum("pa,paij->pij", ls.values, ls.recovery.nodal_F(u)[ls.nodes])
+    C = jnp.einsum("pki,pkj->pij", F, F).reshape(ls.X.shape + (2, 2))
+    det = C[..., 0, 0] * C[..., 1, 1] - C[..., 0, 1] ** 2
+    Cinv = jnp.stack([jnp.stack([C[..., 1, 1], -C[..., 0, 1]], -1), jnp.stack([-C[..., 0, 1], C[..., 0, 0]], -1)], -2)
+    Cinv = Cinv / det[..., None, None]
+    return (jnp.asarray(_mirror_x(ls.X)), _mirror_metric(C), _mirror_metric(Cinv))
+
+
+def _mirror_x(X):
+    return np.concatenate([-X[:, :0:-1], X], axis=1)
+
+
+def _mirror_metric(C):
+    """Mirror symmetry X → −X: C₁₁, C₂₂ even, C₁₂ odd."""
+    flip = jnp.array([[1.0, -1.0], [-1.0, 1.0]])
+    return jnp.concatenate([C[:, :0:-1] * flip, C], axis=1)
+
+
+def _components(C):
+    """(C₁₁, C₂₂, C₁₂) with the weight 2 of the off-diagonal in 𝒢_ij′𝒢^{ij}′."""
+    return jnp.stack([C[..., 0, 0], C[..., 1, 1], C[..., 0, 1]], axis=-1)
+
+
+_CONTRACT = jnp.array([1.0, 1.0, 2.0])
+
+
+def _k1(xi, n):
+    """∫₀^ξ t^{−n} dt for ξ > 0, else 0."""
+    pos = xi > 0.0
+    x = jnp.where(pos, xi, 1.0)
+    return jnp.where(pos, x ** (1.0 - n) / (1.0 - n), 0.0)
+
+
+def _k2(xi, n):
+    """∫₀^ξ ∫₀^t τ^{−n} dτ dt for ξ > 0, else 0."""
+    pos = xi > 0.0
+    x = jnp.where(pos, xi, 1.0)
+    return jnp.where(pos, x ** (2.0 - n) / ((1.0 - n) * (2.0 - n)), 0.0)
+
+
+def _kernel(xi, n):
+    x = jnp.where(xi > 0.0, xi, 1.0)
+    return jnp.where(xi > 0.0, x ** (-n), 0.0)
+
+
+def _pair_weights(x, n):
+    """Ŵ[m, m'] = ∫_{I_m} ∫_{I_m'} [X̃ > X] (X̃ − X)^{−n} dX̃ dX / (|I_m| |I_m'|) for the
+    intervals I_m = [x_m, x_{m+1}] of one line (exact; Gauss 2×2 for far pairs)."""
+    a, b = x[:-1], x[1:]
+    dx = b - a
+    A, B = a[:, None], b[:, None]  # X interval (rows)
+    Ap, Bp = a[None, :], b[None, :]  # X̃ interval (columns)
+    exact = _k2(Bp - A, n) - _k2(Bp - B, n) - _k2(Ap - A, n) + _k2(Ap - B, n)
+    gap = Ap - B
+    far = gap > _FAR * jnp.maximum(dx[:, None], dx[None, :])
+    t, w = _GL2
+    xs = a[:, None] + dx[:, None] * t[None, :]  # (m, 2)
+    xt = a[:, None] + dx[:, None] * t[None, :]
+    diff = xt[None, :, None, :] - xs[:, None, :, None]  # (m, m', 2, 2)
+    gauss = jnp.einsum("p,q,abpq->ab", w, w, _kernel(jnp.where(far[..., None, None], diff, 1.0), n))
+    return jnp.where(far, gauss, exact / (dx[:, None] * dx[None, :]))
+
+
+def _line_integral(x, C, Cinv, n):
+    """∫ dX ∫_{X̃>X} dX̃ 𝒢_ij′(X) 𝒢^{ij}′(X̃) (X̃ − X)^{−n} on one line."""
+    dC = jnp.diff(_components(C), axis=0) * _CONTRACT
+    dB = jnp.diff(_components(Cinv), axis=0)
+    return jnp.einsum("mc,mk,kc->", dC, _pair_weights(x, n), dB)
+
+
+def prefactor(s, gamma_ratio, n):
+    """−½ (γ_s/γ) s^{n−1} / Γ(1−n) of eqs. localwork_nondim and beta_num."""
+    return -0.5 / gamma_ratio * s ** (n - 1.0) / jnp.exp(jax.lax.lgamma(1.0 - n))
+
+
+@jax.jit
+def _beta_from_metric(X, C, Cinv, y_weights, first_depth, s, gamma_ratio, n):
+    lines = jax.lax.map(lambda args: _line_integral(*args, n), (X, C, Cinv))
+    # above the first line the line integral follows the tip law ∝ d^{−n}
+    top = lines[0] * first_depth / (1.0 - n)
+    return prefactor(s, gamma_ratio, n) * (jnp.dot(y_weights, lines) + top), lines
+
+
+def beta_from_displacement(u, ls: LineSampling, s, gamma_ratio, n):
+    """β of eq. beta_num for nodal displacements u (JAX-differentiable in u, s, n)."""
+    X, C, Cinv = metric_on_lines(u, ls)
+    return _beta_from_metric(X, C, Cinv, jnp.asarray(ls.y_weights), ls.first_depth, s, gamma_ratio, n)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DissipationFields:
+    """α, D𝒲/Dt and ε (units of α, eq. alpha_def) at sample points (X, Y) of lines."""
+
+    X: np.ndarray  # (L, P) reference abscissae, full lines
+    Y: np.ndarray  # (L,)
+    power_density: np.ndarray  # α
+    stored_energy_rate: np.ndarray  # D𝒲/Dt
+    dissipation_density: np.ndarray  # ε
+    n: float
+
+
+@partial(jax.jit, static_argnames=())
+def _fields_on_line(x, C, Cinv, n):
+    """S^{ij} at the samples, then α, D𝒲/Dt, ε (without the prefactor)."""
+    b = jnp.diff(_components(Cinv), axis=0) / jnp.diff(x)[:, None]  # 𝒢^{ij}′ per interval
+    a, bb = x[:-1], x[1:]
+    Xj = x[:, None]
+    dx = bb - a
+    exact = _k1(bb[None, :] - Xj, 0.0 + n) - _k1(a[None, :] - Xj, n)
+    t, w = _GL2
+    far = (a[None, :] - Xj) > _FAR * dx[None, :]
+    pts = a[None, :, None] + dx[None, :, None] * t[None, None, :] - Xj[:, :, None]
+    gauss = dx[None, :] * jnp.einsum("q,jmq->jm", w, _kernel(jnp.where(far[..., None], pts, 1.0), n))
+    S = jnp.where(far, gauss, exact) @ b  # (P, 3)
+    G = _components(C) * _CONTRACT
+    # 𝒢′ and S′ at samples: centred differences on the (non-uniform) samples
+    dG = jnp.gradient(G, x, axis=0)
+    dS = jnp.gradient(S, x, axis=0)
+    alpha = jnp.sum(dG * S, axis=-1)
+    work = jnp.sum(dG * S + G * dS, axis=-1)
+    eps = jnp.sum(G * dS, axis=-1)
+    return alpha, work, eps
+
+
+def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="default") -> DissipationFields:
+    """α, D𝒲/Dt, ε on lines at ``depths`` (d = 1 − Y; default: the β sampling lines)."""
+    n = validate_n(n, allow_zero=True)
+    ls = line_sampling(solution, sampling, depths)
+    X, C, Cinv = metric_on_lines(solution.displacement, ls)
+    alpha, work, eps = jax.vmap(_fields_on_line, in_axes=(0, 0, 0, None))(X, C, Cinv, n)
+    pref = float(prefactor(solution.s, solution.parameters.gamma_ratio, n))
+    return DissipationFields(
+        X=np.asarray(X),
+        Y=1.0 - ls.depths,
+        power_density=pref * np.asarray(alpha),
+        stored_energy_rate=pref * np.asarray(work),
+        dissipation_density=-pref * np.asarray(eps),
+        n=n,
+    )

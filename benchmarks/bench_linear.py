@@ -7,14 +7,17 @@ n = 0.25, γ/γ_s = 1. Writes benchmarks/results/linear.json and prints a summar
 from __future__ import annotations
 
 import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
 import math
-import os
-import platform
 import statistics
 import time
 from pathlib import Path
 
 import numpy as np
+from machine import machine  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 N_S, N_EXP, REPEATS = 1000, 0.25, 5
@@ -43,17 +46,6 @@ def beta_hat_quad(s, n):
     return s ** (1 + n) * math.sin(0.5 * math.pi * n) / math.pi * total
 
 
-def machine():
-    import jax
-    import scipy
-
-    cpu = platform.processor()
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "jax": jax.__version__,
-            "numpy": np.__version__, "scipy": scipy.__version__}
 
 
 def main():

@@ -8,13 +8,17 @@ resolution at (θ_S = 120°, s = 1) ≤ 10 s cold, ≤ 3 s warm on the 2-core CI
 from __future__ import annotations
 
 import json
-import os
-import platform
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
 import statistics
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+from machine import machine  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 SCENES = [(1.0, 120.0, "neo-hookean", None), (100.0, 82.8, "neo-hookean", None), (0.01, 179.4, "neo-hookean", None),
@@ -29,21 +33,6 @@ def cold_run(s, theta, resolution):
     return time.perf_counter() - t0, json.loads(out.strip().splitlines()[-1])
 
 
-def machine():
-    import jax
-    import numpy
-    import scipy
-
-    cpu = platform.processor()
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    from softridge.linsolve import _pardiso_solver
-
-    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "jax": jax.__version__,
-            "numpy": numpy.__version__, "scipy": scipy.__version__,
-            "factorization": "pardiso" if _pardiso_solver() is not None else "superlu"}
 
 
 def main(repeats: int = 5):

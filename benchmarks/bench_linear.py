@@ -7,16 +7,15 @@ n = 0.25, γ/γ_s = 1. Writes benchmarks/results/linear.json and prints a summar
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).parent))
 import math
 import statistics
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).parent))  # the shared machine record
 from machine import machine  # noqa: E402
 
 HERE = Path(__file__).resolve().parent

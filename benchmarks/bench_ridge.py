@@ -8,16 +8,13 @@ resolution at (θ_S = 120°, s = 1) ≤ 10 s cold, ≤ 3 s warm on the 2-core CI
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).parent))
 import statistics
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).parent))  # the shared machine record
 from machine import machine  # noqa: E402
 
 HERE = Path(__file__).resolve().parent

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from functools import partial
 
 import jax
 import jax.numpy as jnp
@@ -209,9 +208,8 @@ def _pair_weights(x, n):
     gap = Ap - B
     far = gap > _FAR * jnp.maximum(dx[:, None], dx[None, :])
     t, w = _GL2
-    xs = a[:, None] + dx[:, None] * t[None, :]  # (m, 2)
-    xt = a[:, None] + dx[:, None] * t[None, :]
-    diff = xt[None, :, None, :] - xs[:, None, :, None]  # (m, m', 2, 2)
+    xg = a[:, None] + dx[:, None] * t[None, :]  # (m, 2) Gauss points of every interval
+    diff = xg[None, :, None, :] - xg[:, None, :, None]  # (m, m', 2, 2): X̃ − X
     gauss = jnp.einsum("p,q,abpq->ab", w, w, _kernel(jnp.where(far[..., None, None], diff, 1.0), n))
     return jnp.where(far, gauss, exact / (dx[:, None] * dx[None, :]))
 
@@ -254,14 +252,14 @@ class DissipationFields:
     n: float
 
 
-@partial(jax.jit, static_argnames=())
+@jax.jit
 def _fields_on_line(x, C, Cinv, n):
     """S^{ij} at the samples, then α, D𝒲/Dt, ε (without the prefactor)."""
     b = jnp.diff(_components(Cinv), axis=0) / jnp.diff(x)[:, None]  # 𝒢^{ij}′ per interval
     a, bb = x[:-1], x[1:]
     Xj = x[:, None]
     dx = bb - a
-    exact = _k1(bb[None, :] - Xj, 0.0 + n) - _k1(a[None, :] - Xj, n)
+    exact = _k1(bb[None, :] - Xj, n) - _k1(a[None, :] - Xj, n)
     t, w = _GL2
     far = (a[None, :] - Xj) > _FAR * dx[None, :]
     pts = a[None, :, None] + dx[None, :, None] * t[None, None, :] - Xj[:, :, None]

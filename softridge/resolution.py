@@ -67,6 +67,12 @@ def elements_across(params: RidgeParameters, res: Resolution) -> int:
     return math.ceil(res.elements_per_arm * max(1.0, (params.s / 100.0) ** 0.25))
 
 
+def mesh_key(params: RidgeParameters, res: Resolution) -> tuple:
+    """Everything `scene_mesh` depends on: two scenes with equal keys get the same mesh
+    (so one can be warm-started from the other without changing the discretisation)."""
+    return (res, tip_element_size(params, res), elements_across(params, res), ridge_width(params))
+
+
 def scene_mesh(params: RidgeParameters, res: Resolution) -> Mesh:
     """The base (level-0) mesh of a scene."""
     # The final level has elements 2^refinements smaller than the base.

@@ -10,6 +10,7 @@ Pipeline (each stage reuses the previous one):
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import jax
@@ -158,6 +159,99 @@ def solve_ridge(
         timings=timings | {"factorizations": stats.factorizations, "krylov_iterations": stats.krylov_iterations},
         continuation_loads=tuple(rec.loads),
         previous_displacement=previous,
+        workspace={"discretization": disc, "factorization": factor, "state": z},
+    )
+
+
+def workspace(solution: RidgeSolution):
+    """(Discretization, reduced state z, factorisation or None) of a solution's mesh,
+    rebuilt and kept on the solution when it was loaded from a file."""
+    ws = solution.workspace
+    if "discretization" not in ws:
+        disc = discretize(solution.mesh)
+        ws.update(discretization=disc, factorization=None,
+                  state=disc.reduce(solution.displacement, solution.pressure))
+    return ws["discretization"], ws["state"], ws["factorization"]
+
+
+def resolve_ridge(
+    solution: RidgeSolution,
+    s: float | None = None,
+    theta_s: float | None = None,
+    I_m: float | None = None,
+    *,
+    newton_options: NewtonOptions = NewtonOptions(),
+    max_halvings: int = 8,
+) -> RidgeSolution:
+    """The ridge at new parameters on the *same mesh*, warm-started from ``solution``.
+
+    This is what finite-difference checks and fits need: the discrete problem changes
+    only through its parameters. Newton starts from the given state; if it fails, the
+    parameters are approached in smaller steps (a homotopy from the old to the new
+    values, halving the step up to ``max_halvings`` times). The error estimate is the
+    one of the original multi-level solve.
+    """
+    old = solution.parameters
+    params = validate_parameters(
+        old.s if s is None else s,
+        old.theta_s if theta_s is None else theta_s,
+        old.model,
+        old.I_m if I_m is None else I_m,
+    )
+    _require_x64()
+    t_start = time.perf_counter()
+    disc, z, factor = workspace(solution)
+
+    def point(t):  # parameters a fraction t of the way from old to new
+        def mix(a, b):
+            return (a + t * (b - a))
+        I = None if params.I_m is None else mix(old.I_m, params.I_m)
+        return mix(old.s, params.s), mix(old.gamma_ratio, params.gamma_ratio), make_material(params.model, I)
+
+    stats, t_done, step, halvings = None, 0.0, 1.0, 0
+    while t_done < 1.0:
+        t_try = min(1.0, t_done + step)
+        s_t, load_t, mat_t = point(t_try)
+        z_new, st, f_new = newton(newton_problem(disc, mat_t, s_t, load_t), z, newton_options, factor)
+        if stats is None:
+            stats = st
+        else:
+            stats.merge(st)
+        if st.converged:
+            t_done, z, factor = t_try, z_new, f_new
+            continue
+        halvings += 1
+        step *= 0.5
+        if halvings > max_halvings:
+            raise SolverError(
+                f"warm re-solve from {old.to_dict()} to {params.to_dict()} did not converge "
+                f"(reached {t_done:.3g} of the way)",
+                {
+                    "fraction_reached": t_done,
+                    "newton_iterations": stats.iterations,
+                    "last_newton_message": st.message,
+                    "residual_history": st.residual_history,
+                    "suggestion": "take smaller parameter steps, or solve the new scene from rest with solve_ridge",
+                },
+            )
+    u, p = disc.expand(z)
+    if not (np.all(np.isfinite(u)) and np.all(np.isfinite(p))):
+        raise SolverError("solution contains non-finite values", {"parameters": params.to_dict()})
+    return dataclasses.replace(
+        solution,
+        parameters=params,
+        displacement=u,
+        pressure=p,
+        ridge_height=_ridge_height(disc, z),
+        tip_angle=tip_angle(disc.mesh, u),
+        newton_iterations=stats.iterations,
+        residual_history=tuple(stats.residual_history),
+        wall_time=time.perf_counter() - t_start,
+        timings=dict(stats.times) | {"factorizations": stats.factorizations,
+                                     "krylov_iterations": stats.krylov_iterations},
+        continuation_loads=(),
+        previous_displacement=None,
+        workspace={"discretization": disc, "factorization": factor, "state": z},
     )
 
 

@@ -45,6 +45,9 @@ class RidgeSolution:
     # the next-coarser level's displacement, interpolated exactly onto ``mesh``: any
     # derived quantity (β) evaluated on both gives its own discretisation error estimate
     previous_displacement: np.ndarray | None = None
+    # solver state kept for warm re-solves and adjoint solves on this mesh (the
+    # discretisation and the last factorised Hessian); never saved, rebuilt on demand
+    workspace: dict = dataclasses.field(default_factory=dict, repr=False, compare=False)
 
     # ---- derived quantities
     @property

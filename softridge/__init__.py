@@ -5,23 +5,40 @@ import: call :func:`enable_x64` (the command line, tests and examples do) or set
 the environment variable ``JAX_ENABLE_X64=1`` before the first solve.
 """
 
-from . import asymptotics, linear
+from . import asymptotics, data, linear, units
 from ._config import enable_x64
 from .beta import BetaResult, beta
 from .continuation import ContinuationOptions
+from .data import BetaData, load_beta_data, save_beta_data
+from .differentiable import beta_value, ridge_height_value
 from .dissipation import DissipationFields, Sampling, dissipation_fields
 from .errors import SolverError
+from .fit import FitResult, fit_beta, synthetic_beta_data
 from .material import Gent, NeoHookean
 from .newton import NewtonOptions
 from .parameters import RidgeParameters
 from .resolution import PRESETS, Resolution
-from .ridge import solve_ridge
+from .ridge import resolve_ridge, solve_ridge
 from .solution import RidgeSolution
+from .units import Experiment, force_at
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "BetaData",
     "BetaResult",
+    "Experiment",
+    "FitResult",
+    "beta_value",
+    "data",
+    "fit_beta",
+    "force_at",
+    "load_beta_data",
+    "resolve_ridge",
+    "ridge_height_value",
+    "save_beta_data",
+    "synthetic_beta_data",
+    "units",
     "DissipationFields",
     "Sampling",
     "asymptotics",

@@ -1,4 +1,4 @@
-"""Command line: ``softridge ridge|beta|linear --s S --theta DEG [...]``."""
+"""Command line: ``softridge ridge|beta|linear --s S --theta DEG [...]``, ``softridge fit DATA.csv``."""
 
 from __future__ import annotations
 
@@ -37,7 +37,53 @@ def _parser() -> argparse.ArgumentParser:
     lin.add_argument("--n", type=float, required=True, help="Chasset–Thirion exponent in (0, 1)")
     lin.add_argument("--theta", type=float, required=True, help="solid angle θ_S in degrees, in (0, 180)")
     lin.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
+    f = sub.add_parser("fit", help="fit n (and I_m, amplitude) to measured β against thickness")
+    f.add_argument("data", type=Path, help="CSV file in the softridge beta data format (see softridge.data)")
+    f.add_argument("--fit", default="n,I_m", help="comma-separated parameters to fit: n, I_m, amplitude")
+    f.add_argument("--theta", type=float, default=None, help="θ_S in degrees (default: from the file)")
+    f.add_argument("--n0", type=float, default=0.5, help="starting n")
+    f.add_argument("--Im0", type=float, default=None, help="starting (or fixed) I_m; implies the Gent model")
+    f.add_argument("--resolution", choices=RESOLUTIONS, default="default")
+    f.add_argument("--method", choices=("levenberg-marquardt", "lbfgs"), default="levenberg-marquardt")
+    f.add_argument("--out", type=Path, default=None, help="write OUT.png (data, fit, linear and NH curves), OUT.json")
+    f.add_argument("--no-compare", action="store_true", help="skip the Neo-Hookean comparison curve (saves solves)")
+    f.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
     return p
+
+
+def _fit(args) -> int:
+    from . import differentiable, enable_x64, linear
+    from .data import load_beta_data
+    from .fit import fit_beta
+
+    data = load_beta_data(args.data)
+    names = tuple(x.strip() for x in args.fit.split(",") if x.strip())
+    enable_x64()
+    res = fit_beta(data, fit=names, theta_s=args.theta, n=args.n0, I_m=args.Im0, resolution=args.resolution,
+                   method=args.method, progress=True)
+    e, err = res.estimates, res.standard_errors
+    for k in res.fitted:
+        print(f"{k:10s} = {e[k]:.6g} ± {err[k]:.2g}")
+    print(f"loss = {res.loss:.6g}; {res.evaluations} evaluations ({res.cold_solves} cold, {res.warm_solves} warm "
+          f"solves) in {res.wall_time:.1f} s; {'converged' if res.converged else 'NOT converged'}")
+    summary = res.summary()
+    if args.out is not None:
+        from .parameters import RidgeParameters
+        from .plotting import plot_fit
+
+        g = RidgeParameters(1.0, res.theta_s).gamma_ratio
+        compare = {"linear theory": (res.s, e["amplitude"] * linear.beta_hat(res.s, e["n"], g))}
+        if not args.no_compare:
+            compare["Neo-Hookean"] = (res.s, [e["amplitude"] * float(differentiable.beta_value(
+                float(si), res.theta_s, e["n"], resolution=res.resolution)) for si in res.s])
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        plot_fit(res, str(args.out) + ".png", compare=compare)
+        Path(str(args.out) + ".json").write_text(json.dumps(summary | {
+            "s": res.s.tolist(), "beta_data": res.beta_data.tolist(), "beta_fit": res.beta_fit.tolist()}, indent=1))
+        print(f"wrote {args.out}.png, {args.out}.json")
+    if args.json:
+        print(json.dumps(summary))
+    return 0
 
 
 def _beta(args) -> int:
@@ -116,7 +162,7 @@ def main(argv=None) -> int:
 
     args = _parser().parse_args(argv)
     try:
-        return {"ridge": _ridge, "beta": _beta, "linear": _linear}[args.command](args)
+        return {"ridge": _ridge, "beta": _beta, "linear": _linear, "fit": _fit}[args.command](args)
     except ValueError as err:
         print(f"softridge: error: {err}", file=sys.stderr)
         return 2

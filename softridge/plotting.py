@@ -34,3 +34,32 @@ def plot_profile(solution, path=None, ax=None, mirror: bool = True):
         fig.savefig(path, dpi=200)
         plt.close(fig)
     return ax
+
+
+def plot_fit(result, path=None, ax=None, compare=None):
+    """Data with error bars against the fitted curve; ``compare`` maps a label to
+    (s, β) of other curves (linear theory, Neo-Hookean) drawn for comparison."""
+    import numpy as np
+
+    plt = _pyplot()
+    own = ax is None
+    if own:
+        fig, ax = plt.subplots(figsize=(5.0, 3.6), constrained_layout=True)
+    order = np.argsort(result.s)
+    ax.errorbar(result.s, result.beta_data, yerr=result.beta_err, fmt="o", ms=4, color="k", label="data")
+    e = result.estimates
+    label = f"fit ({result.model}): n = {e['n']:.3g}" + (f", $I_m$ = {e['I_m']:.3g}" if e.get("I_m") else "")
+    ax.plot(result.s[order], result.beta_fit[order], "-", lw=1.5, label=label)
+    for name, (s, b) in (compare or {}).items():
+        o = np.argsort(s)
+        ax.plot(np.asarray(s)[o], np.asarray(b)[o], "--", lw=1.2, label=name)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$s = \gamma_s/GH$")
+    ax.set_ylabel(r"$\beta$")
+    ax.set_title(rf"$\theta_S = {result.theta_s:g}^\circ$", fontsize=10)
+    ax.legend(frameon=False, fontsize=8)
+    if own and path is not None:
+        fig.savefig(path, dpi=200)
+        plt.close(fig)
+    return ax

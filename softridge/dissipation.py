@@ -26,6 +26,7 @@ Discretisation (one idea per step):
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import jax
@@ -75,6 +76,9 @@ def validate_n(n, allow_zero: bool = False) -> float:
     return x
 
 
+@functools.partial(jax.tree_util.register_dataclass,
+                   data_fields=["depths", "y_weights", "X", "nodes", "values", "recovery", "first_depth"],
+                   meta_fields=[])
 @dataclasses.dataclass(frozen=True, eq=False)
 class LineSampling:
     """Where the metric is sampled, and the linear map from nodal u to F there."""
@@ -88,6 +92,8 @@ class LineSampling:
     first_depth: float
 
 
+@functools.partial(jax.tree_util.register_dataclass, data_fields=["elements", "node_grads", "weights"],
+                   meta_fields=["n_nodes"])
 @dataclasses.dataclass(frozen=True, eq=False)
 class Recovery:
     """Nodal recovery of F: the P2 gradient is discontinuous across element edges, so
@@ -117,7 +123,8 @@ def recovery(mesh) -> Recovery:
     area = 0.5 * np.abs(np.linalg.det(J))
     w = np.repeat(area, 6)
     total = np.bincount(mesh.elements.reshape(-1), weights=w, minlength=mesh.n_nodes)
-    return Recovery(mesh.elements, grads, w / total[mesh.elements.reshape(-1)], mesh.n_nodes)
+    return Recovery(jnp.asarray(mesh.elements), jnp.asarray(grads), jnp.asarray(w / total[mesh.elements.reshape(-1)]),
+                    mesh.n_nodes)
 
 
 def line_sampling(solution: RidgeSolution, sampling="default", depths=None) -> LineSampling:
@@ -157,11 +164,11 @@ def metric_on_lines(u, ls: LineSampling):
     det = C[..., 0, 0] * C[..., 1, 1] - C[..., 0, 1] ** 2
     Cinv = jnp.stack([jnp.stack([C[..., 1, 1], -C[..., 0, 1]], -1), jnp.stack([-C[..., 0, 1], C[..., 0, 0]], -1)], -2)
     Cinv = Cinv / det[..., None, None]
-    return (jnp.asarray(_mirror_x(ls.X)), _mirror_metric(C), _mirror_metric(Cinv))
+    return (_mirror_x(jnp.asarray(ls.X)), _mirror_metric(C), _mirror_metric(Cinv))
 
 
 def _mirror_x(X):
-    return np.concatenate([-X[:, :0:-1], X], axis=1)
+    return jnp.concatenate([-X[:, :0:-1], X], axis=1)
 
 
 def _mirror_metric(C):
@@ -226,7 +233,6 @@ def prefactor(s, gamma_ratio, n):
     return -0.5 / gamma_ratio * s ** (n - 1.0) / jnp.exp(jax.lax.lgamma(1.0 - n))
 
 
-@jax.jit
 def _beta_from_metric(X, C, Cinv, y_weights, first_depth, s, gamma_ratio, n):
     lines = jax.lax.map(lambda args: _line_integral(*args, n), (X, C, Cinv))
     # above the first line the line integral follows the tip law ∝ d^{−n}
@@ -234,8 +240,10 @@ def _beta_from_metric(X, C, Cinv, y_weights, first_depth, s, gamma_ratio, n):
     return prefactor(s, gamma_ratio, n) * (jnp.dot(y_weights, lines) + top), lines
 
 
+@jax.jit
 def beta_from_displacement(u, ls: LineSampling, s, gamma_ratio, n):
-    """β of eq. beta_num for nodal displacements u (JAX-differentiable in u, s, n)."""
+    """β of eq. beta_num for nodal displacements u, and the line integrals
+    (JAX-differentiable in u, s, γ/γ_s and n; jitted once per mesh size)."""
     X, C, Cinv = metric_on_lines(u, ls)
     return _beta_from_metric(X, C, Cinv, jnp.asarray(ls.y_weights), ls.first_depth, s, gamma_ratio, n)
 

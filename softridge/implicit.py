@@ -15,6 +15,7 @@ the solution's fixed mesh (what a finite difference of `resolve_ridge` measures)
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import jax
@@ -78,18 +79,22 @@ def adjoint_solve(solution: RidgeSolution, rhs: np.ndarray, rtol: float = 1e-12)
     return lam, AdjointStats(count[0], rel, refactorized)
 
 
+@functools.partial(jax.jit, static_argnames=("n_full", "model"))
+def _residual_parameter_grad(z, lam, a, s, load, I_m, n_full, model):
+    def contracted(s, load, I_m):
+        return jnp.dot(lam, residual(z, a, _material(model, I_m), s, load, n_full=n_full))
+
+    return jax.grad(contracted, argnums=(0, 1, 2))(s, load, I_m)
+
+
 def parameter_vjp(solution: RidgeSolution, lam: np.ndarray) -> dict:
     """λᵀ ∂r/∂p for p = s, θ_S (degrees) and I_m (0 for Neo-Hookean)."""
     disc, z, _ = workspace(solution)
     p = solution.parameters
     a, nf = disc.arrays, disc.n_full
-    zj, lj = jnp.asarray(z), jnp.asarray(lam)
-
-    def contracted(s, load, I_m):
-        return jnp.dot(lj, residual(zj, a, _material(p.model, I_m), s, load, n_full=nf))
-
     I_m = 1.0 if p.I_m is None else p.I_m
-    ds, dload, dI = jax.grad(contracted, argnums=(0, 1, 2))(p.s, p.gamma_ratio, I_m)
+    ds, dload, dI = _residual_parameter_grad(jnp.asarray(z), jnp.asarray(lam), a, p.s, p.gamma_ratio, I_m,
+                                             n_full=nf, model=p.model)
     return {
         "s": float(ds),
         "theta_s": float(dload) * _dload_dtheta(p.theta_s),
@@ -111,18 +116,21 @@ def ridge_height_gradient(solution: RidgeSolution) -> dict:
     return {k: -v for k, v in parameter_vjp(solution, lam).items()}
 
 
+@functools.partial(jax.jit, static_argnames=("n_nodes", "n_full"))
+def _beta_value_and_grad(z, free, ls, s, load, n, n_nodes, n_full):
+    def beta_of(zr, s, load, n):
+        u = jnp.zeros(n_full).at[free].set(zr)[: 2 * n_nodes].reshape(n_nodes, 2)
+        return beta_from_displacement(u, ls, s, load, n)[0]
+
+    return jax.value_and_grad(beta_of, argnums=(0, 1, 2, 3))(z, s, load, n)
+
+
 def beta_value_and_gradient(solution: RidgeSolution, ls: LineSampling, n: float) -> tuple[float, dict]:
     """β and dβ/dp for p = s, θ_S, I_m (one adjoint solve) and n (no solve at all)."""
     disc, z, _ = workspace(solution)
     p = solution.parameters
-    free = jnp.asarray(disc.free)
-    nn, nf = disc.mesh.n_nodes, disc.n_full
-
-    def beta_of(zr, s, load, nv):
-        u = jnp.zeros(nf).at[free].set(zr)[: 2 * nn].reshape(nn, 2)
-        return beta_from_displacement(u, ls, s, load, nv)[0]
-
-    value, grads = jax.value_and_grad(beta_of, argnums=(0, 1, 2, 3))(jnp.asarray(z), p.s, p.gamma_ratio, n)
+    value, grads = _beta_value_and_grad(jnp.asarray(z), jnp.asarray(disc.free), ls, p.s, p.gamma_ratio, n,
+                                        n_nodes=disc.mesh.n_nodes, n_full=disc.n_full)
     dz, ds, dload, dn = (np.asarray(g) for g in grads)
     lam, _ = adjoint_solve(solution, dz)
     implicit = parameter_vjp(solution, lam)

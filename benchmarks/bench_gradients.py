@@ -1,0 +1,70 @@
+"""Cost of exact gradients, and the time of a typical fit.
+
+Run: `.venv/bin/python benchmarks/bench_gradients.py [resolution]` (default resolution
+"default"). For each scene of the issue's finite-difference table it times, on fresh
+scenes (the cache cleared, JIT already warm from a first scene):
+  * β alone (static solve + β),
+  * value and gradient of β with respect to every parameter (solve + β + adjoint),
+and reports the ratio. Then it fits n and I_m to the shipped synthetic data set
+(10 thicknesses) from n = 0.5, I_m = 20. Writes benchmarks/results/gradients.json.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))  # the shared machine record
+from machine import machine  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+SCENES = [(1.0, 120.0, 0.25, None), (100.0, 82.8, 0.5, None), (300.0, 120.0, 0.25, 10.0)]
+
+
+def main(resolution: str = "default") -> dict:
+    import jax
+
+    import softridge
+    from softridge import differentiable
+
+    softridge.enable_x64()
+    rows = []
+    for s, theta, n, I_m in SCENES:
+        extra = (I_m,) if I_m is not None else ()
+        argnums = tuple(range(3 + len(extra)))
+        # warm the JIT caches on a neighbouring scene
+        jax.value_and_grad(softridge.beta_value, argnums=argnums)(s * 1.02, theta, n, *extra, resolution=resolution)
+        differentiable.clear_cache()
+        t0 = time.perf_counter()
+        value = float(softridge.beta_value(s * 1.01, theta, n, *extra, resolution=resolution))
+        t_value = time.perf_counter() - t0
+        differentiable.clear_cache()
+        t0 = time.perf_counter()
+        v2, grads = jax.value_and_grad(softridge.beta_value, argnums=argnums)(s * 1.01, theta, n, *extra,
+                                                                               resolution=resolution)
+        t_grad = time.perf_counter() - t0
+        rows.append({"s": s * 1.01, "theta_s": theta, "n": n, "I_m": I_m, "beta": value,
+                     "gradient": [float(g) for g in grads], "time_value_s": t_value, "time_value_and_grad_s": t_grad,
+                     "ratio": t_grad / t_value, "same_value": abs(float(v2) - value) <= 1e-12 * abs(value)})
+        print(f"s={s * 1.01:g} θ={theta:g} n={n:g} I_m={I_m}: β {t_value:.2f} s, value+grad {t_grad:.2f} s, "
+              f"ratio {t_grad / t_value:.2f}", flush=True)
+
+    differentiable.clear_cache()
+    data = softridge.load_beta_data(HERE.parent / "examples" / "data" / "synthetic_beta_gent.csv")
+    t0 = time.perf_counter()
+    fit = softridge.fit_beta(data, fit=("n", "I_m"), n=0.5, I_m=20.0, resolution=resolution)
+    t_fit = time.perf_counter() - t0
+    fit_row = fit.summary() | {"wall_time_s": t_fit, "points": len(data), "true": {"n": 0.3, "I_m": 10.0}}
+    print(f"fit of {len(data)} points: n = {fit.estimates['n']:.4f} ± {fit.standard_errors['n']:.4f}, "
+          f"I_m = {fit.estimates['I_m']:.3f} ± {fit.standard_errors['I_m']:.3f} (true 0.3, 10); "
+          f"{fit.evaluations} evaluations, {fit.cold_solves} cold + {fit.warm_solves} warm solves, {t_fit:.1f} s")
+    out = {"resolution": resolution, "machine": machine(), "gradients": rows, "fit": fit_row}
+    (HERE / "results").mkdir(exist_ok=True)
+    (HERE / "results" / "gradients.json").write_text(json.dumps(out, indent=1, default=float))
+    return out
+
+
+if __name__ == "__main__":
+    main(*(sys.argv[1:2]))

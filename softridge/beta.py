@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from . import linear
-from .dissipation import SAMPLINGS, beta_from_displacement, get_sampling, line_sampling, validate_n
+from .dissipation import SAMPLINGS, beta_from_displacement, beta_parts, get_sampling, line_sampling, validate_n
 from .ridge import solve_ridge
 from .solution import RidgeSolution
 
@@ -22,8 +22,10 @@ from .solution import RidgeSolution
 class BetaResult:
     """β for each n, with the linear theory at the same s, n, γ/γ_s.
 
-    ``error_estimate`` = |β_L − β_{L−1}| (static solution one level coarser, same
-    sampling) + |β − β(coarser sampling)|.
+    ``error_estimate`` = the sum of ``error_parts``: "mesh" |β_L − β_{L−1}| (static
+    solution one level coarser, same sampling), "sampling" |β − β(half the lines and
+    points)| and "tip" (uncertainty of the extrapolation of the tip law, see
+    `dissipation._tip_extrapolation`).
     """
 
     n: tuple
@@ -31,6 +33,7 @@ class BetaResult:
     beta_linear: tuple
     beta_hat_inf: tuple
     error_estimate: tuple
+    error_parts: tuple  # per n: {"mesh", "sampling", "tip"} contributions
     s: float
     theta_s: float
     wall_time: float  # β from the solution (the static solve excluded)
@@ -48,6 +51,7 @@ class BetaResult:
             "beta_linear": pick(self.beta_linear),
             "beta_hat_inf": pick(self.beta_hat_inf),
             "error_estimate": pick(self.error_estimate),
+            "error_parts": pick(self.error_parts),
             "wall_time_s": self.wall_time + self.solve_time,
             "beta_time_s": self.wall_time,
             "solve_time_s": self.solve_time,
@@ -79,22 +83,25 @@ def beta(s, theta_s, n, model="neo-hookean", I_m=None, *, solution: RidgeSolutio
         sampling = solution.resolution if solution.resolution in SAMPLINGS else "default"
     smp = get_sampling(sampling)
     ls = line_sampling(solution, smp)
-    coarse = dataclasses.replace(smp, lines=smp.lines // 2 + smp.lines // 2 % 2, points=smp.points // 2)
+    half = max(2, smp.lines_per_octave // 2 + (smp.lines_per_octave // 2) % 2)
+    coarse = dataclasses.replace(smp, lines_per_octave=half, points=smp.points // 2)
     ls_coarse = line_sampling(solution, coarse)
     g = solution.parameters.gamma_ratio
     s = solution.s
-    values, errors = [], []
+    values, errors, parts = [], [], []
     for nv in ns:
-        b = float(beta_from_displacement(solution.displacement, ls, s, g, nv)[0])
+        b, tip_error = (float(x) for x in beta_parts(solution.displacement, ls, s, g, nv)[:2])
         if not np.isfinite(b):
             raise FloatingPointError(f"β is not finite for n = {nv}; the static solution may be unconverged")
-        err = abs(b - float(beta_from_displacement(solution.displacement, ls_coarse, s, g, nv)[0]))
+        part = {"tip": tip_error,
+                "sampling": abs(b - float(beta_from_displacement(solution.displacement, ls_coarse, s, g, nv)))}
         if solution.previous_displacement is not None:
-            err += abs(b - float(beta_from_displacement(solution.previous_displacement, ls, s, g, nv)[0]))
+            part["mesh"] = abs(b - float(beta_from_displacement(solution.previous_displacement, ls, s, g, nv)))
         else:
-            err = float("nan")
+            part["mesh"] = float("nan")
         values.append(b)
-        errors.append(err)
+        errors.append(sum(part.values()))
+        parts.append(part)
     wall = time.perf_counter() - t0
     nn = np.array(ns)
     return BetaResult(
@@ -103,6 +110,7 @@ def beta(s, theta_s, n, model="neo-hookean", I_m=None, *, solution: RidgeSolutio
         beta_linear=tuple(float(v) for v in np.atleast_1d(linear.beta_hat(s, nn, g))),
         beta_hat_inf=tuple(float(v) for v in np.atleast_1d(linear.beta_hat_inf(nn, g))),
         error_estimate=tuple(errors),
+        error_parts=tuple(parts),
         s=s,
         theta_s=solution.theta_s,
         wall_time=wall,

@@ -163,7 +163,7 @@ def _beta_primitive(model: str, resolution: str, sampling: str):
         if not with_grad:
             p = sol.parameters
             STATS["beta_evaluations"] += 1
-            return np.float64(beta_from_displacement(sol.displacement, ls, p.s, p.gamma_ratio, nv)[0])
+            return np.float64(beta_from_displacement(sol.displacement, ls, p.s, p.gamma_ratio, nv))
         value, g = beta_value_and_gradient(sol, ls, nv)
         STATS["gradient_evaluations"] += 1
         return tuple(np.float64(x) for x in (value, g["s"], g["theta_s"], g["n"], g["I_m"]))

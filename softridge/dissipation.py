@@ -44,16 +44,25 @@ _FAR = 8.0  # a pair of intervals is "far" when the gap exceeds this many interv
 class Sampling:
     """Sample lines and points of the travelling-wave integral."""
 
-    lines: int = 48  # number of depth intervals (even: Simpson)
+    lines_per_octave: int = 4  # depth lines per factor 2 in depth (even: Simpson on every octave)
     points: int = 160  # samples per half line
-    first_depth: float = 4.0  # first line at this many final tip elements below the surface
+    first_depth: float = 4.0  # first line at about this many final tip elements below the surface
+
+    def __post_init__(self):
+        if self.lines_per_octave < 2 or self.lines_per_octave % 2:
+            raise ValueError(f"lines_per_octave must be an even integer ≥ 2, got {self.lines_per_octave}")
+        if self.points < 8:
+            raise ValueError(f"points must be ≥ 8, got {self.points}")
+        if not self.first_depth > 0:
+            raise ValueError(f"first_depth must be > 0, got {self.first_depth}")
 
 
 SAMPLINGS = {
-    "coarse": Sampling(32, 100),
-    "default": Sampling(48, 160),
-    "fine": Sampling(72, 240),
+    "coarse": Sampling(2, 100),
+    "default": Sampling(4, 160),
+    "fine": Sampling(6, 240),
 }
+TIP_STARTS = 4  # β with the tip law from the first line, and from 1, 2, 3 octaves deeper
 
 
 def get_sampling(sampling) -> Sampling:
@@ -77,19 +86,20 @@ def validate_n(n, allow_zero: bool = False) -> float:
 
 
 @functools.partial(jax.tree_util.register_dataclass,
-                   data_fields=["depths", "y_weights", "X", "nodes", "values", "recovery", "first_depth"],
+                   data_fields=["depths", "y_weights", "X", "nodes", "values", "recovery", "first_depth", "tip_lines"],
                    meta_fields=[])
 @dataclasses.dataclass(frozen=True, eq=False)
 class LineSampling:
     """Where the metric is sampled, and the linear map from nodal u to F there."""
 
     depths: np.ndarray  # (L,) d = 1 − Y of each line
-    y_weights: np.ndarray  # (L,) quadrature weights in Y (Simpson in ln d)
+    y_weights: np.ndarray  # (TIP_STARTS, L) Simpson in ln d from line k·m to the bottom, k = 0 … 3
     X: np.ndarray  # (L, P) sample abscissae X ≥ 0, increasing (P = points + 1)
     nodes: np.ndarray  # (L·P, 6) P2 nodes of the element holding each sample
     values: np.ndarray  # (L·P, 6) N_a at each sample (interpolates the recovered F)
     recovery: "Recovery"
     first_depth: float
+    tip_lines: np.ndarray  # (TIP_STARTS,) index of the first line of each Y rule
 
 
 @functools.partial(jax.tree_util.register_dataclass, data_fields=["elements", "node_grads", "weights"],
@@ -134,17 +144,24 @@ def line_sampling(solution: RidgeSolution, sampling="default", depths=None) -> L
     mesh = solution.mesh
     W = mesh.width
     tip = mesh.min_tip_element_size()
-    d0 = min(smp.first_depth * tip, 0.05)
+    m = smp.lines_per_octave
     if depths is None:
-        t = np.linspace(0.0, 1.0, smp.lines + 1)
-        depths = d0 ** (1.0 - t)  # geometric from d0 to 1
-        h = math.log(1.0 / d0) / smp.lines
-        simpson = np.ones(smp.lines + 1)
-        simpson[1:-1:2], simpson[2:-1:2] = 4.0, 2.0
-        y_weights = simpson * h / 3.0 * depths  # dY = d · d(ln d)
+        # lines d0·2^{k/m}, d0 = 2^{−octaves} ≈ first_depth tip elements: whole octaves, so
+        # that the Y rule can also start 1, 2, 3 octaves deeper (tip-law extrapolation)
+        octaves = max(TIP_STARTS + 1, math.floor(math.log2(1.0 / min(smp.first_depth * tip, 0.05))))
+        L = m * octaves
+        depths = 2.0 ** (-octaves + np.arange(L + 1) / m)
+        h = math.log(2.0) / m
+        y_weights = np.zeros((TIP_STARTS, L + 1))
+        for i in range(TIP_STARTS):
+            j0 = i * m
+            simpson = np.ones(L + 1 - j0)
+            simpson[1:-1:2], simpson[2:-1:2] = 4.0, 2.0
+            y_weights[i, j0:] = simpson * h / 3.0 * depths[j0:]  # dY = d · d(ln d)
     else:
         depths = np.asarray(depths, float)
-        y_weights = np.full(depths.shape, np.nan)
+        y_weights = np.full((TIP_STARTS, depths.size), np.nan)
+    d0 = float(depths[0])
     x0 = depths / 8.0
     j = np.arange(smp.points)[None, :] / (smp.points - 1)
     X = np.concatenate([np.zeros((depths.size, 1)), x0[:, None] * (W / x0[:, None]) ** j], axis=1)
@@ -153,7 +170,8 @@ def line_sampling(solution: RidgeSolution, sampling="default", depths=None) -> L
     Yc = np.clip(1.0 - depths, 1e-12, 1.0 - 1e-15)
     pts = np.stack([Xc.ravel(), np.repeat(Yc, X.shape[1])], axis=1)
     tri, local = _locate(mesh, pts)
-    return LineSampling(depths, y_weights, X, mesh.elements[tri], p2_values(local), recovery(mesh), d0)
+    return LineSampling(depths, y_weights, X, mesh.elements[tri], p2_values(local), recovery(mesh), d0,
+                        np.arange(TIP_STARTS) * m)
 
 
 def metric_on_lines(u, ls: LineSampling):
@@ -233,19 +251,50 @@ def prefactor(s, gamma_ratio, n):
     return -0.5 / gamma_ratio * s ** (n - 1.0) / jnp.exp(jax.lax.lgamma(1.0 - n))
 
 
-def _beta_from_metric(X, C, Cinv, y_weights, first_depth, s, gamma_ratio, n):
+def _beta_from_metric(X, C, Cinv, depths, y_weights, tip_lines, s, gamma_ratio, n):
     lines = jax.lax.map(lambda args: _line_integral(*args, n), (X, C, Cinv))
-    # above the first line the line integral follows the tip law ∝ d^{−n}
-    top = lines[0] * first_depth / (1.0 - n)
-    return prefactor(s, gamma_ratio, n) * (jnp.dot(y_weights, lines) + top), lines
+    # Above the first line of each rule the line integral follows the tip law ∝ d^{−n}
+    # (eq. epsilonasymptotic integrated along a line); B[i] starts i octaves deep.
+    top = lines[tip_lines] * depths[tip_lines] / (1.0 - n)
+    B = prefactor(s, gamma_ratio, n) * (y_weights @ lines + top)
+    beta, tip_error = _tip_extrapolation(B)
+    return beta, tip_error, B, lines
+
+
+def _tip_extrapolation(B):
+    """β as the first tip depth d₀ → 0, and the uncertainty of that limit.
+
+    Replacing the field above d₀ by the pure tip law leaves an error that decays like a
+    power of d₀ (the tip field approaches the fold map slowly); B[i] uses d₀·2^i. With
+    Δ_i = B[i] − B[i+1] and r = Δ₁/Δ₀ = 2^p, the limit is B[0] + Δ₀/(r − 1) (Richardson
+    with the measured rate). Its uncertainty is the change of that limit when it is
+    formed one octave deeper. When the differences are not geometric (r outside
+    [1.2, 4], e.g. at round-off level) B[0] is kept and |Δ₀| is the uncertainty.
+    """
+    d0, d1, d2 = B[0] - B[1], B[1] - B[2], B[2] - B[3]
+    safe = lambda x: jnp.where(jnp.abs(x) > 0.0, x, 1.0)  # noqa: E731
+    r0, r1 = d1 / safe(d0), d2 / safe(d1)
+    ok0 = (r0 >= 1.2) & (r0 <= 4.0) & (jnp.abs(d0) > 0.0)
+    ok1 = (r1 >= 1.2) & (r1 <= 4.0) & (jnp.abs(d1) > 0.0)
+    limit0 = B[0] + d0 / jnp.where(ok0, r0 - 1.0, 1.0)
+    limit1 = B[1] + d1 / jnp.where(ok1, r1 - 1.0, 1.0)
+    beta = jnp.where(ok0, limit0, B[0])
+    error = jnp.where(ok0 & ok1, jnp.abs(limit0 - limit1), jnp.abs(d0))
+    return beta, error
+
+
+def beta_from_displacement(u, ls: LineSampling, s, gamma_ratio, n):
+    """β of eq. beta_num for nodal displacements u (JAX-differentiable in u, s, γ/γ_s, n)."""
+    return beta_parts(u, ls, s, gamma_ratio, n)[0]
 
 
 @jax.jit
-def beta_from_displacement(u, ls: LineSampling, s, gamma_ratio, n):
-    """β of eq. beta_num for nodal displacements u, and the line integrals
-    (JAX-differentiable in u, s, γ/γ_s and n; jitted once per mesh size)."""
+def beta_parts(u, ls: LineSampling, s, gamma_ratio, n):
+    """(β, uncertainty of its tip extrapolation, β with the tip law from 0…3 octaves
+    below the first line, the line integrals) — jitted once per mesh size."""
     X, C, Cinv = metric_on_lines(u, ls)
-    return _beta_from_metric(X, C, Cinv, jnp.asarray(ls.y_weights), ls.first_depth, s, gamma_ratio, n)
+    return _beta_from_metric(X, C, Cinv, jnp.asarray(ls.depths), jnp.asarray(ls.y_weights),
+                             jnp.asarray(ls.tip_lines), s, gamma_ratio, n)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

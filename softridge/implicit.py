@@ -120,7 +120,7 @@ def ridge_height_gradient(solution: RidgeSolution) -> dict:
 def _beta_value_and_grad(z, free, ls, s, load, n, n_nodes, n_full):
     def beta_of(zr, s, load, n):
         u = jnp.zeros(n_full).at[free].set(zr)[: 2 * n_nodes].reshape(n_nodes, 2)
-        return beta_from_displacement(u, ls, s, load, n)[0]
+        return beta_from_displacement(u, ls, s, load, n)
 
     return jax.value_and_grad(beta_of, argnums=(0, 1, 2, 3))(z, s, load, n)
 

@@ -14,9 +14,9 @@ def test_elastic_power_density_integrates_to_zero(solve):
     """n = 0 (Fig. dissipation a): stored and released power cancel, |∫α| ≤ 1e-3 ∫|α|."""
     sol = solve(1.0, 120.0, resolution="coarse")
     ls = line_sampling(sol, "coarse")
-    total = float(beta_from_displacement(sol.displacement, ls, sol.s, 1.0, 0.0)[0])
+    total = float(beta_from_displacement(sol.displacement, ls, sol.s, 1.0, 0.0))
     f = dissipation_fields(sol, 0.0, sampling="coarse")
-    absolute = sum(w * np.trapezoid(np.abs(a), x) for w, a, x in zip(ls.y_weights, f.power_density, f.X, strict=True))
+    absolute = sum(w * np.trapezoid(np.abs(a), x) for w, a, x in zip(ls.y_weights[0], f.power_density, f.X, strict=True))
     assert absolute > 0.01
     assert abs(total) <= 1e-3 * absolute
 
@@ -46,7 +46,7 @@ def test_beta_differentiable_in_n(solve):
     ls = line_sampling(sol, "coarse")
 
     def f(n):
-        return beta_from_displacement(sol.displacement, ls, sol.s, 1.0, n)[0]
+        return beta_from_displacement(sol.displacement, ls, sol.s, 1.0, n)
 
     g = float(jax.grad(f)(0.4))
     fd = (float(f(0.4 + 1e-5)) - float(f(0.4 - 1e-5))) / 2e-5

@@ -20,7 +20,7 @@ STEPS = {"s": 1e-4, "theta_s": 1e-3, "I_m": 1e-4}  # relative for s and I_m, deg
 
 
 def _beta(sol, ls, n):
-    return float(beta_from_displacement(sol.displacement, ls, sol.s, sol.parameters.gamma_ratio, n)[0])
+    return float(beta_from_displacement(sol.displacement, ls, sol.s, sol.parameters.gamma_ratio, n))
 
 
 @pytest.mark.parametrize("s, theta, n, model, I_m", SCENES)

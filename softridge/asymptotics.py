@@ -37,9 +37,11 @@ broadcast over their arguments and are differentiable (jax.grad, jax.jacfwd).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import jax.numpy as jnp
+import numpy as np
 from jax.scipy.special import gammaln
 
 
@@ -137,3 +139,43 @@ def epsilon_asymptotic(R, Phi, theta_s_deg, n, s):
         * gamma_s_over_gamma
         * jnp.asarray(s, dtype=float) ** (n - 1.0)
     )
+
+
+@dataclasses.dataclass(frozen=True)
+class TipComparison:
+    """Numerical ε against eq. (epsilonasymptotic) at points (R, Φ) near the tip."""
+
+    R: np.ndarray  # reference distance to the tip, units of H
+    Phi: float
+    epsilon: np.ndarray  # numerical ε (units of α)
+    epsilon_asymptotic: np.ndarray
+    ratio: np.ndarray
+    exponent: float  # fitted d ln ε / d ln R
+    expected_exponent: float  # −(1 + n)
+    n: float
+
+
+def compare_tip(solution, n, R=None, Phi: float = -2.0, sampling="default") -> TipComparison:
+    """Compare the numerical dissipation density with eq. (epsilonasymptotic).
+
+    ``R`` in units of H (default: 9 values log-spaced over 1e-3 … 1e-2 γ_s/G, the
+    range of Fig. asymptotics); ε is taken on lines at depths −R sin Φ and
+    interpolated in X at R cos Φ (mirror image for Φ < −π/2).
+    """
+    from .dissipation import dissipation_fields, validate_n
+
+    n = validate_n(n)
+    s, theta = solution.s, solution.theta_s
+    R = np.logspace(-3.0, -2.0, 9) * s if R is None else np.atleast_1d(np.asarray(R, float))
+    if not (-math.pi < Phi < 0.0):
+        raise ValueError(f"Phi must lie in (−π, 0) (inside the solid), got {Phi}")
+    tip = solution.mesh.min_tip_element_size()
+    if np.any(R < 4.0 * tip) or np.any(R > 0.5):
+        raise ValueError(f"R must lie in [4 tip elements, 0.5 H] = [{4 * tip:.2e}, 0.5], "
+                         f"got {R.min():.2e} … {R.max():.2e}")
+    fields = dissipation_fields(solution, n, depths=-R * math.sin(Phi), sampling=sampling)
+    X = R * math.cos(Phi)
+    eps = np.array([np.interp(x, fields.X[i], fields.dissipation_density[i]) for i, x in enumerate(X)])
+    ref = np.asarray(epsilon_asymptotic(R, Phi, theta, n, s))
+    exponent = float(np.polyfit(np.log(R), np.log(np.abs(eps)), 1)[0]) if R.size > 1 else float("nan")
+    return TipComparison(R, Phi, eps, ref, eps / ref, exponent, -(1.0 + n), n)

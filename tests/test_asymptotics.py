@@ -25,6 +25,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from softridge import asymptotics
 from softridge import asymptotics as asy
 
 # Dimensional parameters, deliberately not 1, to exercise the unit conversion.
@@ -190,3 +191,51 @@ def test_grad_in_n_matches_finite_differences():
         h = 1e-5
         fd = (f(n + h) - f(n - h)) / (2 * h)
         assert float(jax.grad(f)(n)) == pytest.approx(float(fd), rel=1e-8)
+
+
+def test_travelling_wave_epsilon_reproduces_the_fold_map_law():
+    """The ε machinery of softridge.dissipation, fed the exact fold-map metric on a line,
+    returns eq. (epsilonasymptotic) near Φ = −2 (pipeline and prefactor check)."""
+    import jax.numpy as jnp
+
+    from softridge.dissipation import _fields_on_line, _mirror_x, prefactor
+
+    theta, n, s = 120.0, 0.25, 1.0
+    pref = float(prefactor(s, 2.0 * np.cos(np.radians(theta) / 2.0), n))
+    for d in (1e-3, 3e-3):
+        X = np.concatenate([[0.0], (d / 8.0) * (16.0 / (d / 8.0)) ** (np.arange(320) / 319.0)])
+        Xf = np.asarray(_mirror_x(jnp.asarray(X[None, :])))[0]
+        C, Cinv = asymptotics.fold_map_metric(Xf, -d * np.ones_like(Xf), theta)
+        eps = -pref * np.asarray(_fields_on_line(jnp.asarray(Xf), C, Cinv, n)[2])
+        R, Phi = asymptotics.reference_polar(Xf, -d * np.ones_like(Xf))
+        k = int(np.argmin(np.abs(np.asarray(Phi) + 2.0)))
+        ref = float(asymptotics.epsilon_asymptotic(R[k], Phi[k], theta, n, s))
+        assert eps[k] == pytest.approx(ref, rel=0.01)
+
+
+def test_tip_extrapolation_recovers_a_power_law_limit():
+    """B(d₀·2^i) = β* − K (d₀ 2^i)^p: the Richardson limit is β* whatever p ∈ (0.3, 2)."""
+    import jax.numpy as jnp
+
+    from softridge.dissipation import _tip_extrapolation
+
+    for p in (0.3, 0.62, 1.0, 1.9):
+        B = 2.0 - 0.5 * (1e-3 * 2.0 ** np.arange(4)) ** p
+        beta, err = _tip_extrapolation(jnp.asarray(B))
+        assert float(beta) == pytest.approx(2.0, rel=1e-12)
+        assert float(err) < 1e-12
+    beta, err = _tip_extrapolation(jnp.asarray([1.0, 1.0, 1.0, 1.0]))  # no tip contribution at all
+    assert float(beta) == 1.0 and float(err) == 0.0
+
+
+def test_compare_tip_on_a_solved_ridge(solve):
+    """Numerical ε near the tip follows eq. (epsilonasymptotic): the ratio is O(1) and the
+    radial exponent is −(1 + n) (coarse mesh: loose bounds; the note has the fine numbers)."""
+    sol = solve(1.0, 120.0, resolution="coarse")
+    c = asymptotics.compare_tip(sol, 0.25, sampling="coarse")
+    assert 0.8 < np.median(c.ratio) < 1.1
+    assert abs(c.exponent - c.expected_exponent) < 0.1
+    with pytest.raises(ValueError, match="Phi"):
+        asymptotics.compare_tip(sol, 0.25, Phi=0.5)
+    with pytest.raises(ValueError, match="R must lie"):
+        asymptotics.compare_tip(sol, 0.25, R=[1e-7])

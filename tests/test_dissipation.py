@@ -16,7 +16,8 @@ def test_elastic_power_density_integrates_to_zero(solve):
     ls = line_sampling(sol, "coarse")
     total = float(beta_from_displacement(sol.displacement, ls, sol.s, 1.0, 0.0))
     f = dissipation_fields(sol, 0.0, sampling="coarse")
-    absolute = sum(w * np.trapezoid(np.abs(a), x) for w, a, x in zip(ls.y_weights[0], f.power_density, f.X, strict=True))
+    rows = zip(ls.y_weights[0], f.power_density, f.X, strict=True)
+    absolute = sum(w * np.trapezoid(np.abs(a), x) for w, a, x in rows)
     assert absolute > 0.01
     assert abs(total) <= 1e-3 * absolute
 

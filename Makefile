@@ -18,3 +18,8 @@ test: $(BIN)/softridge
 
 bench: $(BIN)/softridge
 	$(BIN)/python benchmarks/bench_ridge.py
+	$(BIN)/python benchmarks/bench_linear.py
+	$(BIN)/python benchmarks/bench_beta.py
+	$(BIN)/python benchmarks/bench_gradients.py
+	$(BIN)/python benchmarks/bench_convergence.py
+	$(BIN)/python benchmarks/summary.py

@@ -40,6 +40,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 from jax.scipy.special import gammaln
@@ -124,21 +125,57 @@ def epsilon_asymptotic_dimensional(R, Phi, theta_s_deg, n, G, lam, U):
     return G * lam**n * epsilon_prefactor(theta_s_deg, n) * epsilon_angular(Phi, n) * (U / R) ** (n + 1.0)
 
 
+def _check_inputs(**checks):
+    """ValueError naming the first concrete input outside its range; ``checks`` maps a name
+    to (value, lo, hi, closed ends "()", "(]", "[]"). Traced values are not checked; returns
+    whether every input was concrete."""
+    concrete = True
+    for name, (value, lo, hi, ends) in checks.items():
+        if isinstance(value, jax.core.Tracer):
+            concrete = False
+            continue
+        try:
+            v = np.asarray(value)
+        except ValueError:  # a ragged sequence
+            v = None
+        if v is None or v.dtype.kind not in "biuf":  # complex, str, objects: not real numbers for jnp
+            raise ValueError(f"{name} must be a real number or an array of real numbers, got {value!r}")
+        v = v.astype(float)
+        ok = ((v >= lo) if ends[0] == "[" else (v > lo)) & ((v <= hi) if ends[1] == "]" else (v < hi))
+        if not np.all(ok):
+            raise ValueError(f"{name} must lie in {ends[0]}{lo:g}, {hi:g}{ends[1]}, got {v[~ok].ravel()[0]!r}")
+    shapes = {name: np.shape(value) for name, (value, *_) in checks.items()}
+    try:
+        np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        raise ValueError("the shapes of " + ", ".join(f"{k} {v}" for k, v in shapes.items())
+                         + " do not broadcast against each other") from None
+    return concrete
+
+
 def epsilon_asymptotic(R, Phi, theta_s_deg, n, s):
     """Dissipation density ε̄ near the tip in the library's units (those of α, eq. alpha_def).
 
     ε̄ = ε / [(Uγ/H²)(U/U*)ⁿ] = P(θ_S, n) A(Φ, n) R^{-(n+1)} (γ_s/γ) s^{n−1}, with R in
     units of H, s = γ_s/(GH), γ_s/γ = 1/(2 cos(θ_S/2)), P = epsilon_prefactor and
-    A = epsilon_angular (see the module docstring for the derivation)."""
-    R = jnp.asarray(R, dtype=float)
-    gamma_s_over_gamma = 0.5 / jnp.cos(jnp.deg2rad(jnp.asarray(theta_s_deg, dtype=float)) / 2.0)
-    return (
+    A = epsilon_angular (see the module docstring for the derivation). Concrete inputs are
+    checked: R > 0, −π ≤ Φ ≤ 0, 0 < θ_S ≤ 180°, 0 ≤ n < 1, s > 0, and the result must be finite."""
+    concrete = _check_inputs(R=(R, 0.0, math.inf, "()"), Phi=(Phi, -math.pi, 0.0, "[]"),
+                             theta_s_deg=(theta_s_deg, 0.0, 180.0, "(]"), n=(n, 0.0, 1.0, "[)"),
+                             s=(s, 0.0, math.inf, "()"))
+    R, Phi, theta_s_deg, n, s = (jnp.asarray(x, dtype=float) for x in (R, Phi, theta_s_deg, n, s))
+    gamma_s_over_gamma = 0.5 / jnp.cos(jnp.deg2rad(theta_s_deg) / 2.0)
+    eps = (
         epsilon_prefactor(theta_s_deg, n)
         * epsilon_angular(Phi, n)
         * R ** (-(n + 1.0))
         * gamma_s_over_gamma
-        * jnp.asarray(s, dtype=float) ** (n - 1.0)
+        * s ** (n - 1.0)
     )
+    if concrete and not np.all(np.isfinite(np.asarray(eps))):
+        raise ValueError(f"epsilon_asymptotic overflows float64 at R = {np.min(R):g}, theta_s_deg = "
+                         f"{np.min(theta_s_deg):g}, s = {np.min(s):g}: R^-(1+n) s^(n-1)/b² is too large there")
+    return eps
 
 
 @dataclasses.dataclass(frozen=True)
@@ -162,18 +199,33 @@ def compare_tip(solution, n, R=None, Phi: float = -2.0, sampling="default") -> T
     range of Fig. asymptotics); ε is taken on lines at depths −R sin Φ and
     interpolated in X at R cos Φ (mirror image for Φ < −π/2).
     """
-    from .dissipation import dissipation_fields, validate_n
+    from .dissipation import DEPTH_RANGE, dissipation_fields, validate_n
+    from .solution import RidgeSolution
 
+    if not isinstance(solution, RidgeSolution):
+        raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
     n = validate_n(n)
     s, theta = solution.s, solution.theta_s
-    R = np.logspace(-3.0, -2.0, 9) * s if R is None else np.atleast_1d(np.asarray(R, float))
-    if not (-math.pi < Phi < 0.0):
-        raise ValueError(f"Phi must lie in (−π, 0) (inside the solid), got {Phi}")
+    if R is not None:
+        _check_inputs(R=(R, 0.0, math.inf, "()"))
+        R = np.atleast_1d(np.asarray(R, float))
+        if R.ndim != 1 or R.size == 0:
+            raise ValueError(f"R must be a number or a non-empty 1-D array, got shape {R.shape}")
+    else:
+        R = np.logspace(-3.0, -2.0, 9) * s
+    _check_inputs(Phi=(Phi, -math.pi, 0.0, "()"))
+    if np.ndim(Phi) != 0:
+        raise ValueError(f"Phi must be a scalar (one direction from the tip), got shape {np.shape(Phi)}")
+    Phi = float(Phi)
     tip = solution.mesh.min_tip_element_size()
     if np.any(R < 4.0 * tip) or np.any(R > 0.5):
         raise ValueError(f"R must lie in [4 tip elements, 0.5 H] = [{4 * tip:.2e}, 0.5], "
                          f"got {R.min():.2e} … {R.max():.2e}")
-    fields = dissipation_fields(solution, n, depths=-R * math.sin(Phi), sampling=sampling)
+    depths = -R * math.sin(Phi)
+    if np.any(depths < DEPTH_RANGE[0]):
+        raise ValueError(f"the sample lines' depth R·|sin Phi| must be ≥ {DEPTH_RANGE[0]:g} H: Phi = {Phi} is too "
+                         f"close to the surface for R = {R.min():.2e}")
+    fields = dissipation_fields(solution, n, depths=depths, sampling=sampling)
     X = R * math.cos(Phi)
     eps = np.array([np.interp(x, fields.X[i], fields.dissipation_density[i]) for i, x in enumerate(X)])
     ref = np.asarray(epsilon_asymptotic(R, Phi, theta, n, s))

@@ -14,6 +14,7 @@ import numpy as np
 
 from . import linear
 from .dissipation import SAMPLINGS, beta_from_displacement, beta_parts, get_sampling, line_sampling, validate_n
+from .parameters import validate_parameters
 from .ridge import solve_ridge
 from .solution import RidgeSolution
 
@@ -67,16 +68,27 @@ def beta(s, theta_s, n, model="neo-hookean", I_m=None, *, solution: RidgeSolutio
     ``solution`` (a RidgeSolution of the same s, θ_S, model) skips the static solve.
     ``sampling`` defaults to the preset named like the solution's resolution.
     """
-    ns = tuple(validate_n(v) for v in np.atleast_1d(n))
+    try:
+        values = np.atleast_1d(n)
+    except ValueError:  # a ragged sequence
+        raise ValueError(f"n must be one exponent or a 1-D sequence of exponents in (0, 1), got {n!r}") from None
+    ns = tuple(validate_n(v) for v in values)
+    if not ns:
+        raise ValueError("n must be one exponent or a sequence of exponents in (0, 1), got an empty sequence")
+    if sampling is not None:
+        get_sampling(sampling)  # before the solve
     if solution is None:
         t0 = time.perf_counter()
         solution = solve_ridge(s, theta_s, model=model, I_m=I_m, resolution=resolution)
         solve_time = time.perf_counter() - t0
     else:
-        p = solution.parameters
-        if not (np.isclose(p.s, s) and np.isclose(p.theta_s, theta_s) and p.model == model):
-            raise ValueError(f"solution is for s={p.s}, theta_s={p.theta_s}, model={p.model!r}, "
-                             f"not for s={s}, theta_s={theta_s}, model={model!r}")
+        if not isinstance(solution, RidgeSolution):
+            raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
+        p, q = solution.parameters, validate_parameters(s, theta_s, model, I_m)
+        if not (np.isclose(p.s, q.s) and np.isclose(p.theta_s, q.theta_s) and p.model == q.model
+                and (p.I_m is None or np.isclose(p.I_m, q.I_m))):
+            raise ValueError(f"solution is for s={p.s}, theta_s={p.theta_s}, model={p.model!r}, I_m={p.I_m}, "
+                             f"not for s={s}, theta_s={theta_s}, model={model!r}, I_m={I_m}")
         solve_time = 0.0
     t0 = time.perf_counter()
     if sampling is None:  # the sampling preset named like the solution's resolution
@@ -84,7 +96,7 @@ def beta(s, theta_s, n, model="neo-hookean", I_m=None, *, solution: RidgeSolutio
     smp = get_sampling(sampling)
     ls = line_sampling(solution, smp)
     half = max(2, smp.lines_per_octave // 2 + (smp.lines_per_octave // 2) % 2)
-    coarse = dataclasses.replace(smp, lines_per_octave=half, points=smp.points // 2)
+    coarse = dataclasses.replace(smp, lines_per_octave=half, points=max(8, smp.points // 2))
     ls_coarse = line_sampling(solution, coarse)
     g = solution.parameters.gamma_ratio
     s = solution.s

@@ -16,7 +16,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="softridge", description="Wetting ridges on soft solids at large deformation.")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("ridge", help="static wetting ridge of one scene")
-    r.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) > 0 (tested 1e-3 … 1e4)")
+    r.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) in [1e-8, 1e5] (tested 1e-3 … 1e4)")
     r.add_argument("--theta", type=float, required=True, help="solid angle θ_S in degrees, in (0, 180)")
     r.add_argument("--model", choices=MODELS, default="neo-hookean")
     r.add_argument("--Im", type=float, default=None, help="Gent's I_m > 0 (model gent only)")
@@ -25,7 +25,7 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--out", type=Path, default=None,
                    help="write OUT.json (numbers and surface profile), OUT.png (profile), OUT.npz (full solution)")
     b = sub.add_parser("beta", help="dissipation factor β of the translated ridge (eq. beta_num)")
-    b.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) > 0")
+    b.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) in [1e-8, 1e5]")
     b.add_argument("--theta", type=float, required=True, help="solid angle θ_S in degrees, in (0, 180)")
     b.add_argument("--n", type=float, nargs="+", required=True, help="Chasset–Thirion exponent(s) in (0, 1)")
     b.add_argument("--model", choices=MODELS, default="neo-hookean")
@@ -110,18 +110,18 @@ def _linear(args) -> int:
     from .dissipation import validate_n
     from .parameters import validate_parameters
 
-    p = validate_parameters(args.s, args.theta)
+    p = validate_parameters(1.0, args.theta)  # θ_S; s is checked against the linear theory's own range
     validate_n(args.n)
     enable_x64()
-    g = p.gamma_ratio
+    g, s = p.gamma_ratio, args.s
     out = {
-        "s": p.s,
+        "s": s,
         "theta_s_deg": p.theta_s,
         "n": args.n,
         "gamma_ratio": g,
-        "beta_hat": float(linear.beta_hat(p.s, args.n, g)),
+        "beta_hat": float(linear.beta_hat(s, args.n, g)),
         "beta_hat_inf": float(linear.beta_hat_inf(args.n, g)),
-        "ridge_height": float(linear.ridge_height(p.s, g)),
+        "ridge_height": float(linear.ridge_height(s, g)),
     }
     print(f"β̂ = {out['beta_hat']:.8g}   β̂_∞ = {out['beta_hat_inf']:.8g}   h_r/H = {out['ridge_height']:.8g}")
     if args.json:
@@ -163,7 +163,7 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
         return {"ridge": _ridge, "beta": _beta, "linear": _linear, "fit": _fit}[args.command](args)
-    except ValueError as err:
+    except (ValueError, OSError) as err:  # OSError: a data file or --out path that cannot be read or written
         print(f"softridge: error: {err}", file=sys.stderr)
         return 2
     except SolverError as err:

@@ -164,7 +164,10 @@ def _scene(meta: dict, where, thickness_unit: str):
         except ValueError as exc:
             raise ValueError(f"{where('gamma')}{exc}") from None
     elif gamma_s is not None:
-        gamma = units.gamma_from_theta(theta, gamma_s)
+        try:
+            gamma = units.gamma_from_theta(theta, gamma_s)
+        except ValueError as exc:
+            raise ValueError(f"{where('theta_s')}{exc}") from None
     if thickness_unit != DIMENSIONLESS:
         missing = [k for k, v in (("G", G), ("gamma_s", gamma_s)) if v is None]
         if missing:
@@ -179,7 +182,7 @@ def _scene(meta: dict, where, thickness_unit: str):
 def _thickness(G, gamma_s, thickness_unit, values):
     """(s, H or None) from the thickness column's values."""
     if thickness_unit == DIMENSIONLESS:
-        s = 1.0 / values
+        s = units._result("s", "1/(GH/gamma_s)", lambda: np.divide(1.0, values))
         H = units.thickness(G, gamma_s, s) if G is not None and gamma_s is not None else None
     else:
         H = np.asarray(units.parse_length(values, thickness_unit), dtype=float)
@@ -202,6 +205,13 @@ def _thickness_column(name: str):
         raise ValueError(f"unknown unit {unit!r} in column header {name!r}; known: "
                          f"{', '.join(units.UNITS['length'])} (or the dimensionless column '{DIMENSIONLESS}')")
     return unit
+
+
+def _cells(line: str, where: str) -> list:
+    try:
+        return [c.strip() for c in next(csv.reader([line]))]
+    except csv.Error as exc:  # e.g. a field over csv.field_size_limit()
+        raise ValueError(f"{where}: not a CSV line: {exc}") from None
 
 
 def load_beta_data(path) -> BetaData:
@@ -253,7 +263,7 @@ def load_beta_data(path) -> BetaData:
     if k >= len(lines):
         raise ValueError(f"{source}: no column header (e.g. 'H [um],beta,beta_err') after the metadata")
     header_no, header_line = lines[k]
-    columns = [c.strip() for c in next(csv.reader([header_line]))]
+    columns = _cells(header_line, f"{source}: line {header_no} (column header)")
     thickness_unit, col_index = None, {}
     for j, name in enumerate(columns):
         try:
@@ -290,7 +300,7 @@ def load_beta_data(path) -> BetaData:
         loc = f"{source}: data row {r} (line {no})"
         if ln.startswith("#"):
             raise ValueError(f"{loc}: metadata/comment lines must come before the column header")
-        cells = [c.strip() for c in next(csv.reader([ln]))]
+        cells = _cells(ln, loc)
         if len(cells) != len(columns):
             raise ValueError(f"{loc}: {len(cells)} cells, but the header has {len(columns)} columns {columns}")
         for key, j in col_index.items():
@@ -309,7 +319,10 @@ def load_beta_data(path) -> BetaData:
                 raise ValueError(f"{loc}, column {col!r}: the uncertainty beta_err must be > 0, got {cell!r}")
             values[key][r - 1] = x
 
-    s, H = _thickness(meta.get("G"), meta.get("gamma_s"), thickness_unit, values["thickness"])
+    try:
+        s, H = _thickness(meta.get("G"), meta.get("gamma_s"), thickness_unit, values["thickness"])
+    except ValueError as exc:
+        raise ValueError(f"{source}: column {columns[col_index['thickness']]!r}: {exc}") from None
     return BetaData(s=s, beta=values["beta"], beta_err=values.get("beta_err"), theta_s=float(theta), H=H,
                     G=meta.get("G"), gamma_s=meta.get("gamma_s"), gamma=None if gamma is None else float(gamma),
                     synthetic=meta.get("synthetic", False), metadata=meta_raw, source=source,
@@ -322,7 +335,7 @@ def load_beta_data(path) -> BetaData:
 def _column(name: str, values, *, positive: bool, allow_zero: bool = False):
     try:
         arr = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ValueError(f"{name} must be an array of real numbers") from None
     if arr.ndim != 1 or arr.size == 0:
         raise ValueError(f"{name} must be a non-empty 1-D array, got shape {arr.shape}")

@@ -81,7 +81,13 @@ def _solution(model, resolution, s, theta_s, I_m) -> RidgeSolution:
     """The cached solution, else a warm re-solve from a cached scene that has the very
     mesh a cold solve would build (same s, resolution and ridge width: a fit changing
     I_m, or θ_S ≥ 120°), else a cold solve."""
-    params = validate_parameters(float(s), float(theta_s), model, None if model == "neo-hookean" else float(I_m))
+    try:
+        params = validate_parameters(float(s), float(theta_s), model, None if model == "neo-hookean" else float(I_m))
+    except ValueError:
+        if _FAIL_AS_NAN:  # a line-search trial outside the parameter range
+            STATS["failed_solves"] += 1
+            return None
+        raise
     key = (model, resolution, params.s, params.theta_s, params.I_m)
     if key in _solutions:
         _solutions.move_to_end(key)
@@ -103,7 +109,7 @@ def _solution(model, resolution, s, theta_s, I_m) -> RidgeSolution:
             sol = None
     if sol is None:
         try:
-                sol = solve_ridge(params.s, params.theta_s, model=model, I_m=params.I_m, resolution=resolution)
+            sol = solve_ridge(params.s, params.theta_s, model=model, I_m=params.I_m, resolution=resolution)
         except SolverError:
             if _FAIL_AS_NAN:
                 STATS["failed_solves"] += 1
@@ -128,17 +134,34 @@ def _line_sampling(sol: RidgeSolution, sampling):
     return _samplings[k]
 
 
+_NO_N = object()  # _check for h_r: there is no n
+
+
+def _concrete(x) -> bool:
+    return not isinstance(x, jax.core.Tracer)
+
+
 def _check(model, resolution, s, theta_s, n, I_m):
     """Validate concrete inputs before any compute (traced ones are checked on the host)."""
-    s, theta_s, n, I_m = (None if isinstance(x, jax.core.Tracer) else x for x in (s, theta_s, n, I_m))
-    validate_parameters(1.0 if s is None else s, 90.0 if theta_s is None else theta_s, model,
-                        (1.0 if I_m is None else I_m) if model == "gent" else None)
-    if n is not None:
+    validate_parameters(s if _concrete(s) else 1.0, theta_s if _concrete(theta_s) else 90.0, model,
+                        (I_m if _concrete(I_m) else 1.0) if model == "gent" else None)
+    if n is not _NO_N and _concrete(n):
         validate_n(n)
     get_resolution(resolution)
 
 
+def _solve_now(model, resolution, s, theta_s, I_m) -> None:
+    """Solve a concrete scene here, before the host callback needs it (it then finds it in
+    the cache): a SolverError reaches the caller as itself — raised inside
+    jax.pure_callback it would arrive as a JaxRuntimeError. Traced scenes (jit, grad in
+    s, θ_S, I_m) are solved on the host only."""
+    if not _FAIL_AS_NAN and all(_concrete(x) for x in (s, theta_s, I_m)):
+        _solution(model, resolution, s, theta_s, I_m)
+
+
 def _model_and_I_m(model, I_m):
+    if model is not None and not isinstance(model, str):
+        raise ValueError(f"model must be one of ('neo-hookean', 'gent') or None, got {model!r}")
     if model is None:
         model = "neo-hookean" if I_m is None else "gent"
     if model == "gent" and I_m is None:
@@ -159,7 +182,12 @@ def _beta_primitive(model: str, resolution: str, sampling: str):
         if sol is None:  # failed inside failures_as_nan()
             return np.float64(np.nan) if not with_grad else (np.float64(np.nan),) * 5
         ls = _line_sampling(sol, sampling)
-        nv = validate_n(float(n))
+        try:
+            nv = validate_n(float(n))
+        except ValueError:
+            if not _FAIL_AS_NAN:
+                raise
+            return np.float64(np.nan) if not with_grad else (np.float64(np.nan),) * 5
         if not with_grad:
             p = sol.parameters
             STATS["beta_evaluations"] += 1
@@ -230,11 +258,13 @@ def beta_value(s, theta_s, n, I_m=None, *, model: str | None = None, resolution:
     _check(model, resolution, s, theta_s, n, I_m)
     smp = resolution if sampling is None else sampling
     get_sampling(smp)
+    _solve_now(model, resolution, s, theta_s, I_m)
     return _beta_primitive(model, resolution, smp)(_as_f64(s), _as_f64(theta_s), _as_f64(n), _as_f64(I_m))
 
 
 def ridge_height_value(s, theta_s, I_m=None, *, model: str | None = None, resolution: str = "default") -> jax.Array:
     """h_r/H (the contact line's vertical displacement) as a differentiable JAX scalar."""
     model, I_m = _model_and_I_m(model, I_m)
-    _check(model, resolution, s, theta_s, None, None if model == "neo-hookean" else I_m)
+    _check(model, resolution, s, theta_s, _NO_N, None if model == "neo-hookean" else I_m)
+    _solve_now(model, resolution, s, theta_s, I_m)
     return _height_primitive(model, resolution)(_as_f64(s), _as_f64(theta_s), _as_f64(I_m))

@@ -28,12 +28,14 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import numbers
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
 from .element import p2_values
+from .parameters import check_normal, is_complex, is_finite_real
 from .solution import RidgeSolution, _locate
 
 _GL2 = (np.array([0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0)]), np.array([0.5, 0.5]))
@@ -49,6 +51,12 @@ class Sampling:
     first_depth: float = 4.0  # first line at about this many final tip elements below the surface
 
     def __post_init__(self):
+        for name in ("lines_per_octave", "points"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+                raise ValueError(f"{name} must be an integer, got {value!r}")
+        if not is_finite_real(self.first_depth):
+            raise ValueError(f"first_depth must be a finite real number > 0, got {self.first_depth!r}")
         if self.lines_per_octave < 2 or self.lines_per_octave % 2:
             raise ValueError(f"lines_per_octave must be an even integer ≥ 2, got {self.lines_per_octave}")
         if self.points < 8:
@@ -68,21 +76,44 @@ TIP_STARTS = 4  # β with the tip law from the first line, and from 1, 2, 3 octa
 def get_sampling(sampling) -> Sampling:
     if isinstance(sampling, Sampling):
         return sampling
-    if sampling not in SAMPLINGS:
+    if not (isinstance(sampling, str) and sampling in SAMPLINGS):
         raise ValueError(f"sampling must be one of {tuple(SAMPLINGS)}, got {sampling!r}")
     return SAMPLINGS[sampling]
 
 
 def validate_n(n, allow_zero: bool = False) -> float:
+    if is_complex(n):
+        raise ValueError(f"n (Chasset–Thirion exponent) must be a real number, got {n!r}")
     try:
         x = float(n)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ValueError(f"n (Chasset–Thirion exponent) must be a real number, got {n!r}") from None
     ok = (0.0 <= x < 1.0) if allow_zero else (0.0 < x < 1.0)
     if not (math.isfinite(x) and ok):
         rng = "[0, 1) (n = 0: elastic power density only)" if allow_zero else "the open interval (0, 1)"
         raise ValueError(f"n must lie in {rng}, got {n!r}")
+    check_normal("n", x)
     return x
+
+
+DEPTH_RANGE = (1e-12, 1.0)  # line depths d = 1 − Y that dissipation_fields samples, units of H
+
+
+def _validate_depths(depths) -> np.ndarray:
+    """User-given line depths: a non-empty 1-D array (or a scalar) of finite d in DEPTH_RANGE."""
+    if is_complex(depths):
+        raise ValueError(f"depths must be real numbers, got {depths!r}")
+    try:
+        d = np.atleast_1d(np.asarray(depths, dtype=float))
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"depths must be a number or a 1-D array of numbers, got {depths!r}") from None
+    if d.ndim != 1 or d.size == 0:
+        raise ValueError(f"depths must be a non-empty 1-D array, got shape {d.shape}")
+    lo, hi = DEPTH_RANGE
+    ok = np.isfinite(d) & (d >= lo) & (d <= hi)
+    if not np.all(ok):
+        raise ValueError(f"depths (d = 1 − Y, units of H) must lie in [{lo:g}, {hi:g}], got {d[~ok][0]!r}")
+    return d
 
 
 @functools.partial(jax.tree_util.register_dataclass,
@@ -334,7 +365,11 @@ def _fields_on_line(x, C, Cinv, n):
 
 def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="default") -> DissipationFields:
     """α, D𝒲/Dt, ε on lines at ``depths`` (d = 1 − Y; default: the β sampling lines)."""
+    if not isinstance(solution, RidgeSolution):
+        raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
     n = validate_n(n, allow_zero=True)
+    if depths is not None:
+        depths = _validate_depths(depths)
     ls = line_sampling(solution, sampling, depths)
     X, C, Cinv = metric_on_lines(solution.displacement, ls)
     alpha, work, eps = jax.vmap(_fields_on_line, in_axes=(0, 0, 0, None))(X, C, Cinv, n)

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import sys
 import time
 from typing import Callable
@@ -29,7 +30,9 @@ import numpy as np
 
 from . import differentiable
 from .dissipation import validate_n
-from .parameters import validate_parameters
+from .material import MODELS
+from .parameters import S_RANGE, is_complex, is_finite_real, validate_parameters
+from .resolution import get_resolution
 
 FITTABLE = ("n", "I_m", "amplitude")
 
@@ -108,11 +111,26 @@ def synthetic_beta_data(s, theta_s, n, I_m=None, *, noise: float = 0.02, seed: i
 def _data_arrays(data):
     """(s, β, σ or None, θ_S or None) from a BetaData-like object or a tuple of arrays."""
     if hasattr(data, "s") and hasattr(data, "beta"):
-        return (np.asarray(data.s, float), np.asarray(data.beta, float),
-                None if getattr(data, "beta_err", None) is None else np.asarray(data.beta_err, float),
-                getattr(data, "theta_s", None))
-    s, b, *rest = data
-    return np.asarray(s, float), np.asarray(b, float), (np.asarray(rest[0], float) if rest else None), None
+        s, b, err, theta = data.s, data.beta, getattr(data, "beta_err", None), getattr(data, "theta_s", None)
+    elif isinstance(data, (tuple, list)) and len(data) in (2, 3):
+        (s, b, *rest), theta = data, None
+        err = rest[0] if rest else None
+    else:
+        raise ValueError(f"data must be a BetaData or a tuple (s, beta[, beta_err]), got {type(data).__name__}")
+    arrays = []
+    for name, x in (("s", s), ("beta", b), ("beta_err", err)):
+        if x is None:
+            arrays.append(None)
+            continue
+        if is_complex(x):
+            raise ValueError(f"data: {name} must be real numbers")
+        try:
+            arrays.append(np.asarray(x, float))
+        except (TypeError, ValueError, OverflowError):
+            raise ValueError(f"data: {name} must be an array of real numbers, got {x!r}") from None
+    if arrays[0] is None or arrays[1] is None:
+        raise ValueError("data: s and beta are required")
+    return (*arrays, theta)
 
 
 def _sigmoid(x):
@@ -148,12 +166,20 @@ def fit_beta(
     """
     t_start = time.perf_counter()
     s, beta_data, sigma, data_theta = _data_arrays(data)
+    if isinstance(fit, str):
+        fit = (fit,)
+    if not isinstance(fit, (tuple, list)):
+        raise ValueError(f"fit: give a tuple of parameter names from {FITTABLE}, got {fit!r}")
     fit = tuple(fit)
     for name in fit:
-        if name not in FITTABLE:
+        if not (isinstance(name, str) and name in FITTABLE):
             raise ValueError(f"fit: unknown parameter {name!r}; choose from {FITTABLE}")
     if not fit:
         raise ValueError("fit: name at least one parameter to fit")
+    if len(set(fit)) != len(fit):
+        raise ValueError(f"fit: each parameter at most once, got {fit}")
+    if model is not None and not (isinstance(model, str) and model in MODELS):
+        raise ValueError(f"model must be one of {MODELS} or None, got {model!r}")
     if model is None:
         model = "gent" if ("I_m" in fit or I_m is not None) else "neo-hookean"
     if model == "neo-hookean":
@@ -166,14 +192,26 @@ def fit_beta(
         raise ValueError("theta_s: give the solid angle (degrees) here or in the data file")
     validate_parameters(1.0, theta, model, I_m)
     validate_n(n)
-    if not (math.isfinite(amplitude) and amplitude > 0):
-        raise ValueError(f"amplitude must be > 0, got {amplitude}")
+    if not (is_finite_real(amplitude) and amplitude > 0):
+        raise ValueError(f"amplitude must be a finite real number > 0, got {amplitude!r}")
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, numbers.Integral) or max_iterations < 1:
+        raise ValueError(f"max_iterations must be an integer ≥ 1, got {max_iterations!r}")
+    if not (is_finite_real(tol) and tol >= 0):
+        raise ValueError(f"tol must be a finite real number ≥ 0, got {tol!r}")
+    if not (isinstance(method, str) and method in ("levenberg-marquardt", "lbfgs")):
+        raise ValueError(f"method must be 'levenberg-marquardt' or 'lbfgs', got {method!r}")
+    get_resolution(resolution)
     if s.ndim != 1 or s.size == 0 or s.shape != beta_data.shape:
         raise ValueError("data: s and beta must be 1-D arrays of the same, non-zero length")
     if not (np.all(np.isfinite(s)) and np.all(s > 0)):
         raise ValueError("data: every s = γ_s/(GH) must be finite and > 0")
+    if not np.all((s >= S_RANGE[0]) & (s <= S_RANGE[1])):
+        raise ValueError(f"data: every s = γ_s/(GH) must lie in the solver's range [{S_RANGE[0]:g}, {S_RANGE[1]:g}], "
+                         f"got {s[(s < S_RANGE[0]) | (s > S_RANGE[1])][0]:g}")
     if not (np.all(np.isfinite(beta_data)) and np.all(beta_data > 0)):
         raise ValueError("data: every beta must be finite and > 0")
+    if sigma is not None and sigma.shape != s.shape:
+        raise ValueError(f"data: beta_err has shape {sigma.shape} but s has {s.shape}")
     if sigma is not None and not (np.all(np.isfinite(sigma)) and np.all(sigma > 0)):
         raise ValueError("data: every beta_err must be finite and > 0")
     if len(fit) > s.size:

@@ -61,18 +61,49 @@ def _is_concrete(x):
     return not isinstance(x, jax.core.Tracer)
 
 
-def _check_range(name, x, lo, hi):
-    """ValueError unless lo < x < hi everywhere; skipped for traced values (cheap checks only)."""
+# The s each function accepts: where it keeps its accuracy (measured against mpmath). β̂
+# to ~1e-15 up to 1e8 (5e-3 wrong at 1e10, garbage beyond); h_r to 1e-13 up to 1e12 (its
+# log-Q grid starts at 1e-7; its tail term overflows for subnormal s); the profile's grid
+# (1e-8 ≤ Q ≤ 1e20) covers 1e-12 … 1e16.
+S_RANGE_BETA, S_RANGE_HEIGHT, S_RANGE_PROFILE = (0.0, 1e8), (1e-300, 1e12), (1e-12, 1e16)
+X_MAX_PROFILE = 1e200  # |X| of surface_profile: the Filon phases h·X (h ≤ 1e20) must stay finite
+GAMMA_RATIO_MAX = 2.0  # γ/γ_s = 2 cos(θ_S/2) ∈ (0, 2]
+
+
+def _check_range(name, x, lo, hi, lo_closed=False, hi_closed=False):
+    """ValueError unless lo < x < hi everywhere (≤ at a closed end), naming ``name``;
+    skipped for traced values (cheap checks only)."""
     if _is_concrete(x):
-        v = np.asarray(x, dtype=float)
-        if not np.all((v > lo) & (v < hi)):
-            bad = v[~((v > lo) & (v < hi))].ravel()[0]
-            raise ValueError(f"{name} must lie in ({lo:g}, {hi:g}); got {bad:g}")
+        try:
+            v = np.asarray(x)
+        except ValueError:  # a ragged sequence
+            v = None
+        if v is None or v.dtype.kind not in "biuf":  # complex, str, objects: not real numbers for jnp
+            raise ValueError(f"{name} must be a real number or an array of real numbers, got {x!r}")
+        v = v.astype(float)
+        ok = ((v >= lo) if lo_closed else (v > lo)) & ((v <= hi) if hi_closed else (v < hi))
+        if not np.all(ok):
+            bad = v[~ok].ravel()[0]
+            interval = f"{'[' if lo_closed else '('}{lo:g}, {hi:g}{']' if hi_closed else ')'}"
+            raise ValueError(f"{name} must lie in {interval}; got {bad:g}")
+
+
+def _check_shapes(**arrays):
+    """ValueError naming the inputs when their shapes do not broadcast against each other."""
+    shapes = {name: np.shape(x) for name, x in arrays.items()}
+    try:
+        np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        raise ValueError("the shapes of " + ", ".join(f"{k} {v}" for k, v in shapes.items())
+                         + " do not broadcast against each other") from None
 
 
 def ridge_height(s, gamma_ratio):
-    """Linear-theory h_r/H for s = γ_s/(GH) (array) and γ/γ_s."""
-    s = jnp.asarray(s, dtype=float)
+    """Linear-theory h_r/H for s = γ_s/(GH) (array, 1e-300 ≤ s ≤ 1e12) and γ/γ_s."""
+    _check_range("s", s, *S_RANGE_HEIGHT, lo_closed=True, hi_closed=True)
+    _check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
+    _check_shapes(s=s, gamma_ratio=gamma_ratio)
+    s, gamma_ratio = jnp.asarray(s, dtype=float), jnp.asarray(gamma_ratio, dtype=float)
     K = kernel(_Q)
     body = jnp.sum(_W * K / (1.0 + s[..., None] * _Q**2 * K), axis=-1)
     tail = 0.5 * jnp.log1p(2.0 / (s * _Q_TAIL))  # ∫_{Q_TAIL}^∞ dQ / (Q (2 + s Q))
@@ -93,7 +124,10 @@ _BLOGQ = np.log(_BQ)
 
 def beta_hat_inf(n, gamma_ratio):
     """Half-space limit of :func:`beta_hat`: β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2), n ∈ (0, 1)."""
-    n = jnp.asarray(n, dtype=float)
+    _check_range("n", n, 0.0, 1.0)
+    _check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
+    _check_shapes(n=n, gamma_ratio=gamma_ratio)
+    n, gamma_ratio = jnp.asarray(n, dtype=float), jnp.asarray(gamma_ratio, dtype=float)
     return gamma_ratio * n * 2.0 ** (n - 1.0) / jnp.cos(0.5 * math.pi * n)
 
 
@@ -116,14 +150,16 @@ def beta_hat(s, n, gamma_ratio):
 
     s = γ_s/(GH) > 0 and rheological exponent n ∈ (0, 1) broadcast against each other;
     agrees with mpmath to ~1e-15 relative (measured, s ∈ [1e-3, 1e6]); finite for s down
-    to 1e-8 and up to 1e8. For s → 0, β̂ → :func:`beta_hat_inf` with a relative
-    correction O(s^{1+n}). Jitted: repeated calls with the same shapes do not recompile.
-    Range checks run only on concrete (non-traced) inputs.
+    to 1e-8 and up to 1e8 (larger s raise ValueError). For s → 0, β̂ → :func:`beta_hat_inf`
+    with a relative correction O(s^{1+n}). Jitted: repeated calls with the same shapes do not
+    recompile. Range checks run only on concrete (non-traced) inputs.
     """
-    _check_range("s", s, 0.0, math.inf)
+    _check_range("s", s, *S_RANGE_BETA, hi_closed=True)
     _check_range("n", n, 0.0, 1.0)
+    _check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
+    _check_shapes(s=s, n=n, gamma_ratio=gamma_ratio)
     s, n = jnp.broadcast_arrays(jnp.asarray(s, dtype=float), jnp.asarray(n, dtype=float))
-    return gamma_ratio * _beta_hat(s, n)
+    return jnp.asarray(gamma_ratio, dtype=float) * _beta_hat(s, n)
 
 
 # ---------------------------------------------------------------------------
@@ -206,8 +242,12 @@ def surface_profile(X, s, gamma_ratio):
     h(0) = :func:`ridge_height`. Filon-type quadrature on a fixed log-Q grid (see the
     comments above), so the accuracy does not degrade with X: ~1e-14 of h_r against
     mpmath for s ∈ [1e-6, 1e6] and X up to 300. Memory scales as ~200·(32+16) doubles
-    per output point; chunk very large X arrays. Range checks only on concrete inputs.
+    per output point; chunk very large X arrays. Accepts s ∈ [1e-12, 1e16], |X| ≤ 1e200.
+    Range checks only on concrete inputs.
     """
-    _check_range("s", s, 0.0, math.inf)
+    _check_range("s", s, *S_RANGE_PROFILE, lo_closed=True, hi_closed=True)
+    _check_range("X", X, -X_MAX_PROFILE, X_MAX_PROFILE, lo_closed=True, hi_closed=True)
+    _check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
+    _check_shapes(X=X, s=s, gamma_ratio=gamma_ratio)
     X, s = jnp.broadcast_arrays(jnp.abs(jnp.asarray(X, dtype=float)), jnp.asarray(s, dtype=float))
-    return gamma_ratio * _surface_profile(X, s)
+    return jnp.asarray(gamma_ratio, dtype=float) * _surface_profile(X, s)

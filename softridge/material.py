@@ -44,11 +44,12 @@ class Gent:
 
     def energy_density(self, F: jax.Array, p: jax.Array) -> jax.Array:
         I = strain_invariant(F)
-        arg = 1.0 - I / self.I_m
+        x = I / self.I_m
+        arg = 1.0 - x
         # The solver never accepts a state with arg ≤ 0 (see strain_margin); the
         # `where` keeps gradients finite for trial states it is about to reject.
-        safe = jnp.where(arg > 0.0, arg, 1.0)
-        W = -0.5 * self.I_m * jnp.log(safe)
+        # log1p keeps W accurate for large I_m (W → ½ I, Neo-Hookean).
+        W = -0.5 * self.I_m * jnp.log1p(-jnp.where(arg > 0.0, x, 0.0))
         W = jnp.where(arg > 0.0, W, jnp.inf)
         return W - p * (jnp.linalg.det(F) - 1.0)
 

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 
 import numpy as np
 
 from .mesh import Mesh, graded_mesh
-from .parameters import RidgeParameters
+from .parameters import RidgeParameters, is_finite_real
 
 
 @dataclasses.dataclass(frozen=True)
@@ -26,6 +27,21 @@ class Resolution:
     width_factor: float  # W = width_factor · ℓ
     refinements: int  # red refinements after the base level (≥ 1: error estimate)
     tip_fraction: float = 1e-4  # smallest element at the tip / min(s, 1), final level
+
+    def __post_init__(self):
+        if not isinstance(self.name, str):
+            raise ValueError(f"name must be a str, got {self.name!r}")
+        for name, lo in (("elements_per_arm", 1), ("refinements", 0)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < lo:
+                raise ValueError(f"{name} must be an integer ≥ {lo}, got {v!r}")
+        # (name, lower bound (exclusive), upper bound (exclusive)): growth factors > 1 so that
+        # the rings and columns reach their targets, tip_fraction a fraction
+        for name, lo, hi in (("ring_ratio", 1.0, math.inf), ("column_growth", 1.0, math.inf),
+                             ("width_factor", 0.0, math.inf), ("tip_fraction", 0.0, 1.0)):
+            v = getattr(self, name)
+            if not (is_finite_real(v) and lo < v < hi):
+                raise ValueError(f"{name} must be a finite real number in ({lo:g}, {hi:g}), got {v!r}")
 
 
 PRESETS = {
@@ -40,7 +56,7 @@ TIP_SIZE_CAP = 1e-3  # largest final tip element, units of H (thin layers)
 def get_resolution(resolution) -> Resolution:
     if isinstance(resolution, Resolution):
         return resolution
-    if resolution not in PRESETS:
+    if not (isinstance(resolution, str) and resolution in PRESETS):
         raise ValueError(f"resolution must be one of {RESOLUTIONS}, got {resolution!r}")
     return PRESETS[resolution]
 

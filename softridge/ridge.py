@@ -11,6 +11,7 @@ Pipeline (each stage reuses the previous one):
 from __future__ import annotations
 
 import dataclasses
+import numbers
 import time
 
 import jax
@@ -65,6 +66,14 @@ def _tangent_rhs(disc: Discretization, s: float) -> np.ndarray:
     return rhs
 
 
+def _check_options(**options) -> None:
+    """TypeError naming the keyword when an options object is not of its class."""
+    classes = {"newton_options": NewtonOptions, "continuation_options": ContinuationOptions}
+    for name, value in options.items():
+        if not isinstance(value, classes[name]):
+            raise TypeError(f"{name} must be a {classes[name].__name__}, got {type(value).__name__}")
+
+
 def _rest_state(disc: Discretization) -> np.ndarray:
     return disc.reduce(np.zeros((disc.mesh.n_nodes, 2)), np.ones(disc.mesh.n_vertices))  # p = G: stress-free
 
@@ -86,6 +95,7 @@ def solve_ridge(
     """
     params = validate_parameters(s, theta_s, model, I_m)
     res = get_resolution(resolution)
+    _check_options(newton_options=newton_options, continuation_options=continuation_options)
     _require_x64()
     t_start = time.perf_counter()
     material = make_material(params.model, params.I_m)
@@ -191,6 +201,11 @@ def resolve_ridge(
     values, halving the step up to ``max_halvings`` times). The error estimate is the
     one of the original multi-level solve.
     """
+    if not isinstance(solution, RidgeSolution):
+        raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
+    _check_options(newton_options=newton_options)
+    if isinstance(max_halvings, bool) or not isinstance(max_halvings, numbers.Integral) or max_halvings < 0:
+        raise ValueError(f"max_halvings must be an integer ≥ 0, got {max_halvings!r}")
     old = solution.parameters
     params = validate_parameters(
         old.s if s is None else s,

@@ -98,6 +98,14 @@ def _is_quantity(value) -> bool:
     return hasattr(value, "to") and hasattr(value, "magnitude")
 
 
+def _is_complex(value) -> bool:
+    """(like parameters.is_complex; that module imports JAX, which units must not)"""
+    try:
+        return np.iscomplexobj(value)
+    except (TypeError, ValueError):  # e.g. a ragged sequence: the conversion that follows names it
+        return False
+
+
 def _magnitude(name: str, value):
     """``value`` in the SI unit of parameter ``name`` as float (0-d) or float ndarray."""
     unit, desc = _PARAM[name]
@@ -107,9 +115,11 @@ def _magnitude(name: str, value):
         except Exception as exc:  # pint's DimensionalityError (or an undefined unit)
             units = getattr(value, "units", "?")
             raise ValueError(f"{name} ({desc}) must be convertible to {unit}, got a quantity in {units}") from exc
+    if _is_complex(value):  # np.asarray(…, float) would drop the imaginary part
+        raise ValueError(f"{name} ({desc}) must be a real number (in {unit}), got {value!r}")
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ValueError(f"{name} ({desc}) must be a real number (in {unit}), got {value!r}") from None
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} ({desc}) must be finite, got {value!r}")
@@ -134,9 +144,12 @@ def _theta(value):
 def _gamma(value, gamma_s):
     """γ checked against 0 < γ < 2γ_s (γ_s already converted)."""
     x = _magnitude("gamma", value)
-    if not np.all((np.asarray(x) > 0.0) & (np.asarray(x) < 2.0 * np.asarray(gamma_s))):
+    _broadcast(gamma=x, gamma_s=gamma_s)
+    with np.errstate(over="ignore"):  # 2 gamma_s = inf for gamma_s > 9e307: still a valid bound
+        bound = 2.0 * np.asarray(gamma_s)
+    if not np.all((np.asarray(x) > 0.0) & (np.asarray(x) < bound)):
         raise ValueError(f"gamma (liquid surface tension) must lie in the open interval (0, 2 gamma_s) = "
-                         f"(0, {_fmt(2.0 * np.asarray(gamma_s))}) N/m so that theta_s = 2 arccos(gamma/(2 gamma_s)) "
+                         f"(0, {_fmt(bound)}) N/m so that theta_s = 2 arccos(gamma/(2 gamma_s)) "
                          f"exists, got {value!r}")
     return x
 
@@ -153,6 +166,29 @@ def _fmt(x) -> str:
     return f"{float(x):.6g}" if x.ndim == 0 else np.array2string(x, precision=6)
 
 
+def _broadcast(**named):
+    """ValueError naming the inputs when their shapes do not broadcast against each other."""
+    shapes = {k: np.shape(v) for k, v in named.items()}
+    try:
+        np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        raise ValueError("the shapes of " + ", ".join(f"{k} {v}" for k, v in shapes.items())
+                         + " do not broadcast against each other") from None
+
+
+def _result(name: str, formula: str, compute, positive: bool = True):
+    """``compute()`` in float64 (no ZeroDivisionError, no warnings) as a float (0-d) or array;
+    ValueError naming the quantity when it over- or underflows (not finite, or not > 0
+    where it must be)."""
+    with np.errstate(all="ignore"):
+        out = compute()
+    v = np.asarray(out, dtype=float)
+    if not np.all(np.isfinite(v) & ((v > 0.0) if positive else True)):
+        raise ValueError(f"{name} = {formula} is not representable in float64 for these inputs "
+                         f"(over- or underflow, got {_fmt(v)}); give values closer to the physical range")
+    return float(v) if v.ndim == 0 else v
+
+
 def _scalar(name: str, x):
     if np.ndim(x) != 0:
         raise ValueError(f"{name} must be a scalar here, got an array of shape {np.shape(x)}")
@@ -165,55 +201,67 @@ def _scalar(name: str, x):
 def surface_number(G, gamma_s, H):
     """s = γ_s/(G H) (dimensionless), eq. (definitionbeta); floats or arrays (broadcast)."""
     G, gamma_s, H = _positive("G", G), _positive("gamma_s", gamma_s), _positive("H", H)
-    return gamma_s / (G * H)
+    _broadcast(G=G, gamma_s=gamma_s, H=H)
+    return _result("s", "gamma_s/(G H)", lambda: np.divide(gamma_s, np.multiply(G, H)))
 
 
 def thickness(G, gamma_s, s):
     """H = γ_s/(G s) [m], the inverse of :func:`surface_number`."""
     G, gamma_s, s = _positive("G", G), _positive("gamma_s", gamma_s), _positive("s", s)
-    return gamma_s / (G * s)
+    _broadcast(G=G, gamma_s=gamma_s, s=s)
+    return _result("H", "gamma_s/(G s)", lambda: np.divide(gamma_s, np.multiply(G, s)))
 
 
 def theta_from_gamma(gamma, gamma_s):
     """θ_S = 2 arccos(γ/(2γ_s)) in degrees, for 0 < γ < 2γ_s (so θ_S ∈ (0°, 180°))."""
     gamma_s = _positive("gamma_s", gamma_s)
     gamma = _gamma(gamma, gamma_s)
-    out = 2.0 * np.degrees(np.arccos(gamma / (2.0 * gamma_s)))
-    return float(out) if np.ndim(out) == 0 else out
+    out = _result("theta_s", "2 arccos(gamma/(2 gamma_s))",
+                  lambda: 2.0 * np.degrees(np.arccos(np.divide(gamma, np.multiply(2.0, gamma_s)))))
+    if not np.all(np.asarray(out) < 180.0):  # gamma/gamma_s underflows: θ_S would round to 180°
+        raise ValueError(f"gamma (liquid surface tension) = {gamma!r} N/m is too small against gamma_s = "
+                         f"{gamma_s!r} N/m: theta_s = 2 arccos(gamma/(2 gamma_s)) rounds to 180 degrees")
+    return out
 
 
 def gamma_from_theta(theta_s_deg, gamma_s):
     """γ = 2γ_s cos(θ_S/2) [N/m], θ_S in degrees (or an angle quantity) in (0°, 180°)."""
     gamma_s = _positive("gamma_s", gamma_s)
     theta = _theta(theta_s_deg)
-    out = 2.0 * gamma_s * np.cos(np.radians(theta) / 2.0)
-    return float(out) if np.ndim(out) == 0 else out
+    _broadcast(theta_s=theta, gamma_s=gamma_s)
+    return _result("gamma", "2 gamma_s cos(theta_s/2)",
+                   lambda: 2.0 * np.asarray(gamma_s) * np.cos(np.radians(theta) / 2.0))
 
 
 def characteristic_speed(G, gamma_s, relaxation_time):
     """U* = γ_s/(G λ) [m/s]."""
     G, gamma_s = _positive("G", G), _positive("gamma_s", gamma_s)
     lam = _positive("relaxation_time", relaxation_time)
-    return gamma_s / (G * lam)
+    _broadcast(G=G, gamma_s=gamma_s, relaxation_time=lam)
+    return _result("U_star", "gamma_s/(G relaxation_time)", lambda: np.divide(gamma_s, np.multiply(G, lam)))
 
 
 def _power_inputs(beta, gamma, U, U_star, n):
     b = _magnitude("beta", beta)
     if not np.all(np.asarray(b) >= 0.0):
         raise ValueError(f"beta (dissipation factor) must be >= 0, got {beta!r}")
-    return b, _positive("gamma", gamma), _positive("U", U), _positive("U_star", U_star), _exponent(n)
+    out = b, _positive("gamma", gamma), _positive("U", U), _positive("U_star", U_star), _exponent(n)
+    _broadcast(**dict(zip(("beta", "gamma", "U", "U_star", "n"), out, strict=True)))
+    return out
 
 
 def dissipated_power(beta, gamma, U, U_star, n):
     """D = β γ U (U/U*)^n [W/m]: power dissipated per unit length of contact line."""
     b, gamma, U, U_star, n = _power_inputs(beta, gamma, U, U_star, n)
-    return b * gamma * U * (U / U_star) ** n
+    return _result("D", "beta gamma U (U/U_star)^n", lambda: np.asarray(b) * gamma * U * np.divide(U, U_star) ** n,
+                   positive=False)
 
 
 def dissipative_force(beta, gamma, U, U_star, n):
     """F = D/U = β γ (U/U*)^n [N/m]: the dissipative force per unit length of contact line."""
     b, gamma, U, U_star, n = _power_inputs(beta, gamma, U, U_star, n)
-    return b * gamma * (U / U_star) ** n
+    return _result("F", "beta gamma (U/U_star)^n", lambda: np.asarray(b) * gamma * np.divide(U, U_star) ** n,
+                   positive=False)
 
 
 # --------------------------------------------------------------------------- one experiment
@@ -249,6 +297,9 @@ class Experiment:
             theta = _scalar("theta_s", _theta(self.theta_s))
             object.__setattr__(self, "theta_s", theta)
             object.__setattr__(self, "gamma", gamma_from_theta(theta, self.gamma_s))
+        # s and U* must be representable in float64: fail here, not on first use
+        surface_number(self.G, self.gamma_s, self.H)
+        characteristic_speed(self.G, self.gamma_s, self.relaxation_time)
 
     @property
     def s(self) -> float:
@@ -314,10 +365,18 @@ def force_at(G, gamma_s, H, U, relaxation_time, n, *, gamma=None, theta_s=None, 
 def parse_length(value, unit: str):
     """``value`` given in ``unit`` ("m", "mm", "um", "µm", "μm", "nm") → metres (float or array)."""
     factors = UNITS["length"]
-    key = unit.strip() if isinstance(unit, str) else unit
+    key = unit.strip() if isinstance(unit, str) else None
     if key not in factors:
         raise ValueError(f"unknown length unit {unit!r}; known: {', '.join(factors)}")
-    arr = to_si(np.asarray(value, dtype=float), factors[key])
+    if _is_complex(value):
+        raise ValueError(f"length value must be a real number or array, got {value!r}")
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"length value must be a real number or array, got {value!r}") from None
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"length value must be finite, got {value!r}")
+    arr = to_si(arr, factors[key])
     return float(arr) if arr.ndim == 0 else arr
 
 
@@ -330,7 +389,7 @@ def parse_quantity_string(text: str, kind: str | None = None) -> float:
     ``kind`` (a key of :data:`UNITS`: "pressure", "surface energy", "time", "speed", "length",
     "angle") restricts the accepted units; a unit is always required.
     """
-    if kind is not None and kind not in UNITS:
+    if kind is not None and not (isinstance(kind, str) and kind in UNITS):
         raise ValueError(f"unknown kind {kind!r}; known: {', '.join(UNITS)}")
     m = _NUMBER.match(text) if isinstance(text, str) else None
     if m is None:

@@ -40,10 +40,11 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 from jax.scipy.special import gammaln
+
+from .checks import check_range, check_shapes
 
 
 def _b(theta_s_deg):
@@ -131,25 +132,8 @@ def _check_inputs(**checks):
     whether every input was concrete."""
     concrete = True
     for name, (value, lo, hi, ends) in checks.items():
-        if isinstance(value, jax.core.Tracer):
-            concrete = False
-            continue
-        try:
-            v = np.asarray(value)
-        except ValueError:  # a ragged sequence
-            v = None
-        if v is None or v.dtype.kind not in "biuf":  # complex, str, objects: not real numbers for jnp
-            raise ValueError(f"{name} must be a real number or an array of real numbers, got {value!r}")
-        v = v.astype(float)
-        ok = ((v >= lo) if ends[0] == "[" else (v > lo)) & ((v <= hi) if ends[1] == "]" else (v < hi))
-        if not np.all(ok):
-            raise ValueError(f"{name} must lie in {ends[0]}{lo:g}, {hi:g}{ends[1]}, got {v[~ok].ravel()[0]!r}")
-    shapes = {name: np.shape(value) for name, (value, *_) in checks.items()}
-    try:
-        np.broadcast_shapes(*shapes.values())
-    except ValueError:
-        raise ValueError("the shapes of " + ", ".join(f"{k} {v}" for k, v in shapes.items())
-                         + " do not broadcast against each other") from None
+        concrete &= check_range(name, value, lo, hi, lo_closed=ends[0] == "[", hi_closed=ends[1] == "]")
+    check_shapes(**{name: value for name, (value, *_) in checks.items()})
     return concrete
 
 

@@ -25,6 +25,8 @@ import jax.numpy as jnp
 import numpy as np
 from numpy.polynomial import legendre as _leg
 
+from .checks import check_range, check_shapes
+
 _Q_TAIL = 50.0  # above this e^{-2Q} < 1e-43: K = 1/(2Q) to double precision
 _Q_LOW = 1e-7  # below this the integrand ~ Q²/3 contributes < 1e-21
 _PANELS, _NODES = 96, 10
@@ -57,10 +59,6 @@ def _log_grid(lo=_Q_LOW, hi=_Q_TAIL, panels=_PANELS, nodes=_NODES):
 _Q, _W = _log_grid()
 
 
-def _is_concrete(x):
-    return not isinstance(x, jax.core.Tracer)
-
-
 # The s each function accepts: where it keeps its accuracy (measured against mpmath). β̂
 # to ~1e-15 up to 1e8 (5e-3 wrong at 1e10, garbage beyond); h_r to 1e-13 up to 1e12 (its
 # log-Q grid starts at 1e-7; its tail term overflows for subnormal s); the profile's grid
@@ -70,39 +68,11 @@ X_MAX_PROFILE = 1e200  # |X| of surface_profile: the Filon phases h·X (h ≤ 1e
 GAMMA_RATIO_MAX = 2.0  # γ/γ_s = 2 cos(θ_S/2) ∈ (0, 2]
 
 
-def _check_range(name, x, lo, hi, lo_closed=False, hi_closed=False):
-    """ValueError unless lo < x < hi everywhere (≤ at a closed end), naming ``name``;
-    skipped for traced values (cheap checks only)."""
-    if _is_concrete(x):
-        try:
-            v = np.asarray(x)
-        except ValueError:  # a ragged sequence
-            v = None
-        if v is None or v.dtype.kind not in "biuf":  # complex, str, objects: not real numbers for jnp
-            raise ValueError(f"{name} must be a real number or an array of real numbers, got {x!r}")
-        v = v.astype(float)
-        ok = ((v >= lo) if lo_closed else (v > lo)) & ((v <= hi) if hi_closed else (v < hi))
-        if not np.all(ok):
-            bad = v[~ok].ravel()[0]
-            interval = f"{'[' if lo_closed else '('}{lo:g}, {hi:g}{']' if hi_closed else ')'}"
-            raise ValueError(f"{name} must lie in {interval}; got {bad:g}")
-
-
-def _check_shapes(**arrays):
-    """ValueError naming the inputs when their shapes do not broadcast against each other."""
-    shapes = {name: np.shape(x) for name, x in arrays.items()}
-    try:
-        np.broadcast_shapes(*shapes.values())
-    except ValueError:
-        raise ValueError("the shapes of " + ", ".join(f"{k} {v}" for k, v in shapes.items())
-                         + " do not broadcast against each other") from None
-
-
 def ridge_height(s, gamma_ratio):
     """Linear-theory h_r/H for s = γ_s/(GH) (array, 1e-300 ≤ s ≤ 1e12) and γ/γ_s."""
-    _check_range("s", s, *S_RANGE_HEIGHT, lo_closed=True, hi_closed=True)
-    _check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
-    _check_shapes(s=s, gamma_ratio=gamma_ratio)
+    check_range("s", s, *S_RANGE_HEIGHT, lo_closed=True, hi_closed=True)
+    check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
+    check_shapes(s=s, gamma_ratio=gamma_ratio)
     s, gamma_ratio = jnp.asarray(s, dtype=float), jnp.asarray(gamma_ratio, dtype=float)
     K = kernel(_Q)
     body = jnp.sum(_W * K / (1.0 + s[..., None] * _Q**2 * K), axis=-1)
@@ -124,9 +94,9 @@ _BLOGQ = np.log(_BQ)
 
 def beta_hat_inf(n, gamma_ratio):
     """Half-space limit of :func:`beta_hat`: β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2), n ∈ (0, 1)."""
-    _check_range("n", n, 0.0, 1.0)
-    _check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
-    _check_shapes(n=n, gamma_ratio=gamma_ratio)
+    check_range("n", n, 0.0, 1.0)
+    check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
+    check_shapes(n=n, gamma_ratio=gamma_ratio)
     n, gamma_ratio = jnp.asarray(n, dtype=float), jnp.asarray(gamma_ratio, dtype=float)
     return gamma_ratio * n * 2.0 ** (n - 1.0) / jnp.cos(0.5 * math.pi * n)
 
@@ -154,10 +124,10 @@ def beta_hat(s, n, gamma_ratio):
     with a relative correction O(s^{1+n}). Jitted: repeated calls with the same shapes do not
     recompile. Range checks run only on concrete (non-traced) inputs.
     """
-    _check_range("s", s, *S_RANGE_BETA, hi_closed=True)
-    _check_range("n", n, 0.0, 1.0)
-    _check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
-    _check_shapes(s=s, n=n, gamma_ratio=gamma_ratio)
+    check_range("s", s, *S_RANGE_BETA, hi_closed=True)
+    check_range("n", n, 0.0, 1.0)
+    check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
+    check_shapes(s=s, n=n, gamma_ratio=gamma_ratio)
     s, n = jnp.broadcast_arrays(jnp.asarray(s, dtype=float), jnp.asarray(n, dtype=float))
     return jnp.asarray(gamma_ratio, dtype=float) * _beta_hat(s, n)
 
@@ -245,9 +215,9 @@ def surface_profile(X, s, gamma_ratio):
     per output point; chunk very large X arrays. Accepts s ∈ [1e-12, 1e16], |X| ≤ 1e200.
     Range checks only on concrete inputs.
     """
-    _check_range("s", s, *S_RANGE_PROFILE, lo_closed=True, hi_closed=True)
-    _check_range("X", X, -X_MAX_PROFILE, X_MAX_PROFILE, lo_closed=True, hi_closed=True)
-    _check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
-    _check_shapes(X=X, s=s, gamma_ratio=gamma_ratio)
+    check_range("s", s, *S_RANGE_PROFILE, lo_closed=True, hi_closed=True)
+    check_range("X", X, -X_MAX_PROFILE, X_MAX_PROFILE, lo_closed=True, hi_closed=True)
+    check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
+    check_shapes(X=X, s=s, gamma_ratio=gamma_ratio)
     X, s = jnp.broadcast_arrays(jnp.abs(jnp.asarray(X, dtype=float)), jnp.asarray(s, dtype=float))
     return jnp.asarray(gamma_ratio, dtype=float) * _surface_profile(X, s)

@@ -36,6 +36,8 @@ import re
 
 import numpy as np
 
+from .checks import check_shapes
+
 __all__ = [
     "UNITS",
     "Experiment",
@@ -144,7 +146,7 @@ def _theta(value):
 def _gamma(value, gamma_s):
     """γ checked against 0 < γ < 2γ_s (γ_s already converted)."""
     x = _magnitude("gamma", value)
-    _broadcast(gamma=x, gamma_s=gamma_s)
+    check_shapes(gamma=x, gamma_s=gamma_s)
     with np.errstate(over="ignore"):  # 2 gamma_s = inf for gamma_s > 9e307: still a valid bound
         bound = 2.0 * np.asarray(gamma_s)
     if not np.all((np.asarray(x) > 0.0) & (np.asarray(x) < bound)):
@@ -164,16 +166,6 @@ def _exponent(value):
 def _fmt(x) -> str:
     x = np.asarray(x)
     return f"{float(x):.6g}" if x.ndim == 0 else np.array2string(x, precision=6)
-
-
-def _broadcast(**named):
-    """ValueError naming the inputs when their shapes do not broadcast against each other."""
-    shapes = {k: np.shape(v) for k, v in named.items()}
-    try:
-        np.broadcast_shapes(*shapes.values())
-    except ValueError:
-        raise ValueError("the shapes of " + ", ".join(f"{k} {v}" for k, v in shapes.items())
-                         + " do not broadcast against each other") from None
 
 
 def _result(name: str, formula: str, compute, positive: bool = True):
@@ -201,14 +193,14 @@ def _scalar(name: str, x):
 def surface_number(G, gamma_s, H):
     """s = γ_s/(G H) (dimensionless), eq. (definitionbeta); floats or arrays (broadcast)."""
     G, gamma_s, H = _positive("G", G), _positive("gamma_s", gamma_s), _positive("H", H)
-    _broadcast(G=G, gamma_s=gamma_s, H=H)
+    check_shapes(G=G, gamma_s=gamma_s, H=H)
     return _result("s", "gamma_s/(G H)", lambda: np.divide(gamma_s, np.multiply(G, H)))
 
 
 def thickness(G, gamma_s, s):
     """H = γ_s/(G s) [m], the inverse of :func:`surface_number`."""
     G, gamma_s, s = _positive("G", G), _positive("gamma_s", gamma_s), _positive("s", s)
-    _broadcast(G=G, gamma_s=gamma_s, s=s)
+    check_shapes(G=G, gamma_s=gamma_s, s=s)
     return _result("H", "gamma_s/(G s)", lambda: np.divide(gamma_s, np.multiply(G, s)))
 
 
@@ -228,7 +220,7 @@ def gamma_from_theta(theta_s_deg, gamma_s):
     """γ = 2γ_s cos(θ_S/2) [N/m], θ_S in degrees (or an angle quantity) in (0°, 180°)."""
     gamma_s = _positive("gamma_s", gamma_s)
     theta = _theta(theta_s_deg)
-    _broadcast(theta_s=theta, gamma_s=gamma_s)
+    check_shapes(theta_s=theta, gamma_s=gamma_s)
     return _result("gamma", "2 gamma_s cos(theta_s/2)",
                    lambda: 2.0 * np.asarray(gamma_s) * np.cos(np.radians(theta) / 2.0))
 
@@ -237,7 +229,7 @@ def characteristic_speed(G, gamma_s, relaxation_time):
     """U* = γ_s/(G λ) [m/s]."""
     G, gamma_s = _positive("G", G), _positive("gamma_s", gamma_s)
     lam = _positive("relaxation_time", relaxation_time)
-    _broadcast(G=G, gamma_s=gamma_s, relaxation_time=lam)
+    check_shapes(G=G, gamma_s=gamma_s, relaxation_time=lam)
     return _result("U_star", "gamma_s/(G relaxation_time)", lambda: np.divide(gamma_s, np.multiply(G, lam)))
 
 
@@ -246,7 +238,7 @@ def _power_inputs(beta, gamma, U, U_star, n):
     if not np.all(np.asarray(b) >= 0.0):
         raise ValueError(f"beta (dissipation factor) must be >= 0, got {beta!r}")
     out = b, _positive("gamma", gamma), _positive("U", U), _positive("U_star", U_star), _exponent(n)
-    _broadcast(**dict(zip(("beta", "gamma", "U", "U_star", "n"), out, strict=True)))
+    check_shapes(**dict(zip(("beta", "gamma", "U", "U_star", "n"), out, strict=True)))
     return out
 
 

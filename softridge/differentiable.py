@@ -175,19 +175,46 @@ def _scalar():
     return jax.ShapeDtypeStruct((), jnp.float64)
 
 
+def _host_function(host, n_args: int):
+    """A `jax.custom_vjp` function of ``n_args`` scalars computed on the host:
+    ``host(*args, with_grad=False)`` → value, ``with_grad=True`` → (value, ∂/∂arg₁, …)."""
+
+    def value(*args):
+        return jax.pure_callback(functools.partial(host, with_grad=False), _scalar(), *args,
+                                 vmap_method="sequential")
+
+    f = jax.custom_vjp(value)
+
+    def fwd(*args):
+        out = jax.pure_callback(functools.partial(host, with_grad=True), (_scalar(),) * (n_args + 1), *args,
+                                vmap_method="sequential")
+        return out[0], out[1:]
+
+    def bwd(grads, ct):
+        return tuple(ct * g for g in grads)
+
+    f.defvjp(fwd, bwd)
+    return f
+
+
+def _nan(with_grad: bool, n_args: int):
+    """What a scene that failed inside failures_as_nan() evaluates to."""
+    return (np.float64(np.nan),) * (n_args + 1) if with_grad else np.float64(np.nan)
+
+
 @functools.lru_cache(maxsize=None)
 def _beta_primitive(model: str, resolution: str, sampling: str):
     def host(s, theta_s, n, I_m, with_grad):
         sol = _solution(model, resolution, s, theta_s, I_m)
-        if sol is None:  # failed inside failures_as_nan()
-            return np.float64(np.nan) if not with_grad else (np.float64(np.nan),) * 5
+        if sol is None:
+            return _nan(with_grad, 4)
         ls = _line_sampling(sol, sampling)
         try:
             nv = validate_n(float(n))
         except ValueError:
             if not _FAIL_AS_NAN:
                 raise
-            return np.float64(np.nan) if not with_grad else (np.float64(np.nan),) * 5
+            return _nan(with_grad, 4)
         if not with_grad:
             p = sol.parameters
             STATS["beta_evaluations"] += 1
@@ -196,49 +223,21 @@ def _beta_primitive(model: str, resolution: str, sampling: str):
         STATS["gradient_evaluations"] += 1
         return tuple(np.float64(x) for x in (value, g["s"], g["theta_s"], g["n"], g["I_m"]))
 
-    def value(s, theta_s, n, I_m):
-        return jax.pure_callback(functools.partial(host, with_grad=False), _scalar(), s, theta_s, n, I_m,
-                                 vmap_method="sequential")
-
-    f = jax.custom_vjp(value)
-
-    def fwd(s, theta_s, n, I_m):
-        out = jax.pure_callback(functools.partial(host, with_grad=True), (_scalar(),) * 5, s, theta_s, n, I_m,
-                                vmap_method="sequential")
-        return out[0], out[1:]
-
-    def bwd(grads, ct):
-        return tuple(ct * g for g in grads)
-
-    f.defvjp(fwd, bwd)
-    return f
+    return _host_function(host, 4)
 
 
 @functools.lru_cache(maxsize=None)
 def _height_primitive(model: str, resolution: str):
     def host(s, theta_s, I_m, with_grad):
         sol = _solution(model, resolution, s, theta_s, I_m)
+        if sol is None:
+            return _nan(with_grad, 3)
         if not with_grad:
             return np.float64(sol.ridge_height)
         g = ridge_height_gradient(sol)
         return tuple(np.float64(x) for x in (sol.ridge_height, g["s"], g["theta_s"], g["I_m"]))
 
-    def value(s, theta_s, I_m):
-        return jax.pure_callback(functools.partial(host, with_grad=False), _scalar(), s, theta_s, I_m,
-                                 vmap_method="sequential")
-
-    f = jax.custom_vjp(value)
-
-    def fwd(s, theta_s, I_m):
-        out = jax.pure_callback(functools.partial(host, with_grad=True), (_scalar(),) * 4, s, theta_s, I_m,
-                                vmap_method="sequential")
-        return out[0], out[1:]
-
-    def bwd(grads, ct):
-        return tuple(ct * g for g in grads)
-
-    f.defvjp(fwd, bwd)
-    return f
+    return _host_function(host, 3)
 
 
 def _as_f64(x):

@@ -12,14 +12,25 @@ def _pyplot():
     return plt
 
 
+def _axes(ax, size):
+    """(figure or None, axes): a new figure when no axes were given."""
+    if ax is not None:
+        return None, ax
+    return _pyplot().subplots(figsize=size, constrained_layout=True)
+
+
+def _finish(fig, path):
+    """Save and close a figure this module created (axes passed in are left to the caller)."""
+    if fig is not None and path is not None:
+        fig.savefig(path, dpi=200)
+        _pyplot().close(fig)
+
+
 def plot_profile(solution, path=None, ax=None, mirror: bool = True):
     """Deformed free surface y(x) in units of H, mirrored to the full ridge."""
-    plt = _pyplot()
     prof = solution.surface_profile()
     x, y = prof["x"], prof["y"] - 1.0
-    own = ax is None
-    if own:
-        fig, ax = plt.subplots(figsize=(5.0, 3.2), constrained_layout=True)
+    fig, ax = _axes(ax, (5.0, 3.2))
     reach = min(x[-1], 3.0 + 6.0 * solution.ridge_height)
     keep = x <= reach
     label = rf"$\gamma_s/GH={solution.s:g}$, $\theta_S={solution.theta_s:g}^\circ$"
@@ -30,9 +41,7 @@ def plot_profile(solution, path=None, ax=None, mirror: bool = True):
     ax.set_ylabel(r"$(y - H)/H$")
     ax.set_title(rf"$h_r/H = {solution.ridge_height:.5g}$, tip angle ${solution.tip_angle:.2f}^\circ$", fontsize=10)
     ax.legend(frameon=False, fontsize=8)
-    if own and path is not None:
-        fig.savefig(path, dpi=200)
-        plt.close(fig)
+    _finish(fig, path)
     return ax
 
 
@@ -41,10 +50,7 @@ def plot_fit(result, path=None, ax=None, compare=None):
     (s, β) of other curves (linear theory, Neo-Hookean) drawn for comparison."""
     import numpy as np
 
-    plt = _pyplot()
-    own = ax is None
-    if own:
-        fig, ax = plt.subplots(figsize=(5.0, 3.6), constrained_layout=True)
+    fig, ax = _axes(ax, (5.0, 3.6))
     order = np.argsort(result.s)
     ax.errorbar(result.s, result.beta_data, yerr=result.beta_err, fmt="o", ms=4, color="k", label="data")
     e = result.estimates
@@ -59,7 +65,5 @@ def plot_fit(result, path=None, ax=None, compare=None):
     ax.set_ylabel(r"$\beta$")
     ax.set_title(rf"$\theta_S = {result.theta_s:g}^\circ$", fontsize=10)
     ax.legend(frameon=False, fontsize=8)
-    if own and path is not None:
-        fig.savefig(path, dpi=200)
-        plt.close(fig)
+    _finish(fig, path)
     return ax

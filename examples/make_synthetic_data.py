@@ -20,9 +20,9 @@ import softridge
 
 
 def main(out: Path = Path(__file__).parent / "data" / "synthetic_beta_gent.csv", resolution: str = "default",
-         seed: int = 2026, noise: float = 0.02) -> Path:
+         seed: int = 2026, noise: float = 0.02, count: int = 10) -> Path:
     softridge.enable_x64()
-    s = np.logspace(0.0, np.log10(300.0), 10)  # H from 36 µm down to 0.12 µm
+    s = np.logspace(0.0, np.log10(300.0), count)  # H from 36 µm down to 0.12 µm
     data = softridge.synthetic_beta_data(s, 120.0, 0.3, 10.0, noise=noise, seed=seed, resolution=resolution,
                                          G=1e3, gamma_s=0.036)
     return softridge.save_beta_data(data, out, thickness_unit="um")

@@ -119,6 +119,20 @@ def main() -> str:
                   + (f"; largest relative difference {lin['max_rel_disagreement']:.1e}"
                      if "max_rel_disagreement" in lin else "")
                   + ". Target ≤ 1 s.", ""]
+    stab = _load("stability.json")
+    if stab:
+        c = stab["counts"]
+        lines += ["## Stability map", "", f"{len(stab['scenes'])} scenes at resolution {stab['resolution']}: "
+                  f"{c['converged']} converged and passed their checks, {c['refused']} refused with a SolverError, "
+                  f"{c['invalid']} rejected as invalid input, {c['silent failure']} silent failures "
+                  "(`bench_stability.py`; checks: finite fields, tip angle within 0.5°, β finite and positive).", "",
+                  "![stability map](results/stability_map.png)", ""]
+        refused = [r for r in stab["scenes"] if r["status"] != "converged"]
+        if refused:
+            lines += ["| model | I_m | θ_S | s | status | message |", "|---|---|---|---|---|---|"]
+            lines += [f"| {r['model']} | {r['I_m']} | {r['theta_s']} | {r['s']:g} | {r['status']} | "
+                      f"{r.get('error') or '; '.join(r.get('problems', []))} |" for r in refused]
+            lines.append("")
     lines += ["## Not yet measured", "",
               "A peer solver side by side (scikit-fem / FEniCSx at matched h_r accuracy) and the β cost against "
               "the number of sample points for an alternative (sum-of-exponentials) scheme.", ""]

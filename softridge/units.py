@@ -117,15 +117,21 @@ def _magnitude(name: str, value):
         except Exception as exc:  # pint's DimensionalityError (or an undefined unit)
             units = getattr(value, "units", "?")
             raise ValueError(f"{name} ({desc}) must be convertible to {unit}, got a quantity in {units}") from exc
+    arr = _finite_real(value, f"{name} ({desc})", f"a real number (in {unit})")
+    return float(arr) if arr.ndim == 0 else arr
+
+
+def _finite_real(value, what: str, expected: str) -> np.ndarray:
+    """``value`` as a float ndarray; ValueError naming ``what`` unless real and finite."""
     if _is_complex(value):  # np.asarray(…, float) would drop the imaginary part
-        raise ValueError(f"{name} ({desc}) must be a real number (in {unit}), got {value!r}")
+        raise ValueError(f"{what} must be {expected}, got {value!r}")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"{name} ({desc}) must be a real number (in {unit}), got {value!r}") from None
+        raise ValueError(f"{what} must be {expected}, got {value!r}") from None
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} ({desc}) must be finite, got {value!r}")
-    return float(arr) if arr.ndim == 0 else arr
+        raise ValueError(f"{what} must be finite, got {value!r}")
+    return arr
 
 
 def _positive(name: str, value):
@@ -360,15 +366,7 @@ def parse_length(value, unit: str):
     key = unit.strip() if isinstance(unit, str) else None
     if key not in factors:
         raise ValueError(f"unknown length unit {unit!r}; known: {', '.join(factors)}")
-    if _is_complex(value):
-        raise ValueError(f"length value must be a real number or array, got {value!r}")
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"length value must be a real number or array, got {value!r}") from None
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"length value must be finite, got {value!r}")
-    arr = to_si(arr, factors[key])
+    arr = to_si(_finite_real(value, "length value", "a real number or array"), factors[key])
     return float(arr) if arr.ndim == 0 else arr
 
 

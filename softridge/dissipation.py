@@ -35,7 +35,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .element import p2_values
-from .parameters import check_normal, is_complex, is_finite_real
+from .parameters import finite_number, is_complex, is_finite_real
 from .solution import RidgeSolution, _locate
 
 _GL2 = (np.array([0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0)]), np.array([0.5, 0.5]))
@@ -82,17 +82,10 @@ def get_sampling(sampling) -> Sampling:
 
 
 def validate_n(n, allow_zero: bool = False) -> float:
-    if is_complex(n):
-        raise ValueError(f"n (Chasset–Thirion exponent) must be a real number, got {n!r}")
-    try:
-        x = float(n)
-    except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"n (Chasset–Thirion exponent) must be a real number, got {n!r}") from None
-    ok = (0.0 <= x < 1.0) if allow_zero else (0.0 < x < 1.0)
-    if not (math.isfinite(x) and ok):
+    x = finite_number("n (Chasset–Thirion exponent)", n)
+    if not ((0.0 <= x < 1.0) if allow_zero else (0.0 < x < 1.0)):
         rng = "[0, 1) (n = 0: elastic power density only)" if allow_zero else "the open interval (0, 1)"
         raise ValueError(f"n must lie in {rng}, got {n!r}")
-    check_normal("n", x)
     return x
 
 

@@ -61,7 +61,7 @@ def check_normal(name: str, x: float) -> None:
                          "(JAX would flush it to zero)")
 
 
-def _finite_number(name: str, value) -> float:
+def finite_number(name: str, value) -> float:
     if is_complex(value):
         raise ValueError(f"{name} must be a real number, got {value!r}")
     try:
@@ -76,11 +76,11 @@ def _finite_number(name: str, value) -> float:
 
 def validate_parameters(s, theta_s, model="neo-hookean", I_m=None) -> RidgeParameters:
     """Check every parameter and name the first one out of range."""
-    s = _finite_number("s (= γ_s/(GH))", s)
+    s = finite_number("s (= γ_s/(GH))", s)
     if not (S_RANGE[0] <= s <= S_RANGE[1]):
         raise ValueError(f"s (= γ_s/(GH)) must lie in [{S_RANGE[0]:g}, {S_RANGE[1]:g}] (tested range 1e-3 … 1e4), "
                          f"got {s}")
-    theta = _finite_number("theta_s (degrees)", theta_s)
+    theta = finite_number("theta_s (degrees)", theta_s)
     if not (0.0 < theta < 180.0):
         raise ValueError(f"theta_s must lie in the open interval (0°, 180°), got {theta}°")
     if not (isinstance(model, str) and model in MODELS):
@@ -88,7 +88,7 @@ def validate_parameters(s, theta_s, model="neo-hookean", I_m=None) -> RidgeParam
     if model == "gent":
         if I_m is None:
             raise ValueError("I_m is required for model='gent' (allowed range I_m > 0)")
-        I_m = _finite_number("I_m", I_m)
+        I_m = finite_number("I_m", I_m)
         if I_m <= 0.0:
             raise ValueError(f"I_m must be > 0, got {I_m}")
     elif I_m is not None:

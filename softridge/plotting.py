@@ -1,14 +1,48 @@
-"""Figures in one consistent style (matplotlib imported only when a plot is made)."""
+"""Figures in one consistent style (matplotlib imported only when a plot is made).
+
+The style (:data:`STYLE`) is applied the first time softridge creates a figure: serif
+mathtext (Computer Modern) for the paper's symbols, small fonts, legends without
+frames. The helpers below are shared by the figure examples (``examples/fig_*.py``):
+colouring curves by a parameter with a colour bar, power-law guides (slope triangles),
+diverging maps with their zero contour, and saving PNG + PDF in one call.
+"""
 
 from __future__ import annotations
 
+from pathlib import Path
+
+STYLE = {
+    "font.size": 9,
+    "axes.labelsize": 10,
+    "axes.titlesize": 9,
+    "legend.fontsize": 8,
+    "legend.frameon": False,
+    "xtick.labelsize": 8,
+    "ytick.labelsize": 8,
+    "xtick.direction": "in",
+    "ytick.direction": "in",
+    "xtick.top": True,
+    "ytick.right": True,
+    "lines.linewidth": 1.4,
+    "lines.markersize": 4,
+    "mathtext.fontset": "cm",
+    "font.family": "serif",
+    "figure.dpi": 100,
+    "savefig.dpi": 200,
+}
+_styled = False
+
 
 def _pyplot():
+    global _styled
     import matplotlib
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
+    if not _styled:
+        matplotlib.rcParams.update(STYLE)
+        _styled = True
     return plt
 
 
@@ -19,11 +53,89 @@ def _axes(ax, size):
     return _pyplot().subplots(figsize=size, constrained_layout=True)
 
 
-def _finish(fig, path):
-    """Save and close a figure this module created (axes passed in are left to the caller)."""
-    if fig is not None and path is not None:
-        fig.savefig(path, dpi=200)
-        _pyplot().close(fig)
+def _finish(fig, path, pdf: bool = False) -> list:
+    """Save and close a figure this module created (axes passed in are left to the caller).
+
+    ``pdf=True`` writes a PDF next to the PNG (same stem). Returns the paths written."""
+    if fig is None or path is None:
+        return []
+    path = Path(path)
+    paths = [path] + ([path.with_suffix(".pdf")] if pdf else [])
+    for p in paths:
+        fig.savefig(p, dpi=200 if p.suffix == ".png" else None)
+    _pyplot().close(fig)
+    return paths
+
+
+def subplots(nrows: int = 1, ncols: int = 1, size=(4.6, 3.2), **kw):
+    """A new figure in the softridge style: (figure, axes), constrained layout."""
+    kw.setdefault("constrained_layout", True)
+    return _pyplot().subplots(nrows, ncols, figsize=size, **kw)
+
+
+def panel_label(ax, text: str) -> None:
+    """Bold panel letter, "(a)", in the upper-left corner outside the axes."""
+    ax.text(-0.02, 1.02, text, transform=ax.transAxes, ha="right", va="bottom", fontweight="bold")
+
+
+def colour_scale(values, cmap: str = "viridis", log: bool = True):
+    """A colour map over ``values`` (log norm by default): returns (colour(v), ScalarMappable)."""
+    import numpy as np
+    from matplotlib import cm, colors
+
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    lo, hi = float(v.min()), float(v.max())
+    if hi <= lo:
+        hi = lo * 1.0001 + 1e-12
+    norm = colors.LogNorm(lo, hi) if log else colors.Normalize(lo, hi)
+    mappable = cm.ScalarMappable(norm=norm, cmap=cmap)
+    return (lambda x: mappable.to_rgba(float(x))), mappable
+
+
+def colorbar(fig, mappable, ax, label: str, **kw):
+    bar = fig.colorbar(mappable, ax=ax, pad=0.02, **kw)
+    bar.set_label(label)
+    return bar
+
+
+def slope_triangle(ax, x0: float, y0: float, slope: float, decades: float = 1.0, label: str | None = None,
+                   below: bool = True, **kw) -> None:
+    """A power-law guide on log-log axes: a right triangle of the given slope whose
+    hypotenuse starts at (x0, y0) and spans ``decades`` in x."""
+    x1 = x0 * 10.0**decades
+    y1 = y0 * 10.0 ** (slope * decades)
+    corner = (x1, y0) if below else (x0, y1)
+    kw = {"color": "k", "lw": 0.9} | kw
+    ax.plot([x0, x1, corner[0], x0], [y0, y1, corner[1], y0], **kw)
+    if label is not None:
+        import math
+
+        xm = math.sqrt(x0 * x1)
+        if below:
+            ax.text(x1 * 1.08, math.sqrt(y0 * y1), label, ha="left", va="center", fontsize=8)
+        else:
+            ax.text(xm, y1 * 1.1, label, ha="center", va="bottom", fontsize=8)
+
+
+def diverging_map(ax, X, Y, Z, label=None, fig=None, decades: int = 3, cmap: str = "RdBu_r",
+                  zero_contour: bool = True):
+    """Map of a signed field (red positive, blue negative) on a symmetric-log colour
+    scale spanning ``decades`` below max |Z| (the fields are singular at the tip), with
+    the zero contour in black; returns the mesh artist."""
+    import numpy as np
+    from matplotlib import colors
+
+    Z = np.asarray(Z, float)
+    top = 10.0 ** np.ceil(np.log10(float(np.nanmax(np.abs(Z))) or 1.0))
+    norm = colors.SymLogNorm(linthresh=top * 10.0**-decades, vmin=-top, vmax=top, base=10)
+    art = ax.pcolormesh(X, Y, Z, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+    if zero_contour and np.nanmin(Z) < 0 < np.nanmax(Z):
+        ax.contour(X, Y, Z, levels=[0.0], colors="k", linewidths=0.7)
+    if fig is not None and label is not None:
+        ticks = top * 10.0 ** -np.arange(0, decades + 1, max(1, decades // 3))
+        colorbar(fig, art, ax, label, ticks=np.concatenate([-ticks, [0.0], ticks[::-1]]))
+    return art
 
 
 def plot_profile(solution, path=None, ax=None, mirror: bool = True):

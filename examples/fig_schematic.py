@@ -1,0 +1,108 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Fig. schematic — the wetting ridge and its mesh
+#
+# A static solution of the energy minimisation of eq. (ftot): an incompressible
+# Neo-Hookean layer (eq. W_Neo_Hookean) of thickness H on a rigid base, pulled up at
+# the contact line by the liquid's surface tension γ, with surface energy γ_s on the
+# free surface. The deformed mesh (black) is drawn over the reference mesh (grey) near
+# the tip; the arrows are the three surface tensions, whose Neumann balance sets the
+# solid opening angle θ_S (eq. theta_s: γ/γ_s = 2 cos(θ_S/2)).
+#
+# The solver models the right half (X ≥ 0, symmetry axis at X = 0); the figure mirrors it.
+# Run as a script (`python examples/fig_schematic.py --out out/schematic [--quick]`)
+# or open it as a notebook (jupytext); `SOFTRIDGE_QUICK=1` selects quick mode.
+
+# %%
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+import softridge
+from softridge import figures, plotting
+
+QUICK_DEFAULT = figures.quick_default()
+
+
+# %% [markdown]
+# The mesh is P2 (6-node triangles); its first three nodes per element are the vertices,
+# which is all a drawing needs. Deformed positions are x = X + u(X).
+
+# %%
+def mesh_lines(mesh, displacement, window: float):
+    """(reference, deformed) vertex coordinates and the triangles inside |X| ≤ window,
+    mirrored to the full ridge."""
+    tri = mesh.triangles
+    keep = np.all(mesh.nodes[tri, 0] <= window, axis=1)
+    verts = mesh.nodes[: mesh.n_vertices]
+    moved = verts + displacement[: mesh.n_vertices]
+    ref = np.concatenate([verts, verts * [-1.0, 1.0]])
+    cur = np.concatenate([moved, moved * [-1.0, 1.0]])
+    half = tri[keep]
+    return ref, cur, np.concatenate([half, half + mesh.n_vertices])
+
+
+def draw_tensions(ax, tip, tip_angle: float, gamma_ratio: float, length: float) -> None:
+    """γ (blue, up) and γ_s (red, along both solid surfaces, θ_S apart) at the tip."""
+    half = math.radians(tip_angle) / 2.0
+    arrow = {"width": 0.004 * length / 0.3, "length_includes_head": True, "head_width": 0.03 * length / 0.3}
+    ax.arrow(*tip, 0.0, gamma_ratio * length, color="tab:blue", **arrow)
+    ax.text(tip[0] + 0.03, tip[1] + gamma_ratio * length, r"$\gamma$", color="tab:blue", va="top")
+    for side in (-1.0, 1.0):
+        d = np.array([side * math.sin(half), -math.cos(half)])
+        ax.arrow(*tip, *(length * d), color="tab:red", **arrow)
+    box = {"facecolor": "white", "edgecolor": "none", "pad": 0.5}
+    ax.text(tip[0] + length * math.sin(half) + 0.03, tip[1] - length * math.cos(half), r"$\gamma_s$",
+            color="tab:red", va="center", bbox=box)
+    arc = np.linspace(-math.pi / 2 - half, -math.pi / 2 + half, 40)
+    r = 0.45 * length
+    ax.plot(tip[0] + r * np.cos(arc), tip[1] + r * np.sin(arc), color="k", lw=0.8)
+    ax.text(tip[0], tip[1] - 0.55 * length, r"$\theta_S$", ha="center", va="top", bbox=box)
+
+
+# %% [markdown]
+# `main` solves one scene (cached on disk in `cache_dir`, shared with the dissipation
+# figures), draws it and writes `schematic.png`, `.pdf` and `.json`.
+
+# %%
+def main(out: str | Path = "out/schematic", quick: bool = QUICK_DEFAULT, cache_dir: str | Path | None = None,
+         s: float = 1.0, theta_s: float = 120.0, window: float = 1.5) -> dict:
+    softridge.enable_x64()
+    sol = figures.ridge_solution(s, theta_s, resolution=figures.resolution(quick),
+                                 cache_dir=figures.cache_path(out, cache_dir))
+    ref, cur, tri = mesh_lines(sol.mesh, sol.displacement, window)
+    fig, ax = plotting.subplots(size=(5.0, 2.9))
+    ax.triplot(ref[:, 0], ref[:, 1], tri, color="0.75", lw=0.3)
+    ax.triplot(cur[:, 0], cur[:, 1], tri, color="k", lw=0.35)
+    tip = (0.0, 1.0 + sol.ridge_height)
+    draw_tensions(ax, tip, sol.tip_angle, sol.parameters.gamma_ratio, length=0.3)
+    ax.set_xlim(-window, window)
+    ax.set_ylim(0.0, 1.0 + sol.ridge_height + 0.4)
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"$x/H$")
+    ax.set_ylabel(r"$y/H$")
+    ax.set_title(rf"$\gamma_s/GH = {s:g}$, $\theta_S = {theta_s:g}^\circ$ ({sol.resolution} mesh)")
+    numbers = {"s": s, "theta_s": theta_s, "resolution": sol.resolution, "ridge_height": sol.ridge_height,
+               "tip_angle": sol.tip_angle, "elements": sol.mesh.n_elements, "dofs": sol.dofs,
+               "max_displacement": float(np.abs(sol.displacement).max())}
+    return figures.save(fig, out, "schematic", numbers)
+
+
+# %%
+if __name__ == "__main__":
+    figures.cli(main)

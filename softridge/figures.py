@@ -1,0 +1,343 @@
+"""Every numerical figure of the paper as a runnable example: registry, runner, helpers.
+
+The examples live in the repository's ``examples/`` folder (jupytext percent files,
+not part of the installed package): ``examples/fig_<label>.py`` for the figure
+``fig:<label>`` of the paper. Each has ``main(out, quick, cache_dir, ...)`` that writes
+``<out>/<label>.png``, ``.pdf`` and ``.json`` and returns its key numbers.
+
+* :data:`FIGURES` — figure label → example file, in the paper's order;
+* :func:`run_figures` — run them (one shared cache of solves), time each, write
+  ``<out>/figures.json``; :func:`main` is the command ``softridge figures``;
+* helpers the examples share: :func:`quick_default`, :func:`cli` (argparse from
+  ``main``'s typed keywords, like nutils' ``cli.run``), :func:`save`,
+  :func:`ridge_solution` (a solve cached on disk), the parameter grids, and
+  small analysis functions (:func:`log_parabola_minimum`, :func:`loglog_slope`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import inspect
+import json
+import math
+import os
+import sys
+import time
+import types
+import typing
+from pathlib import Path
+
+import numpy as np
+
+FIGURES = {
+    "schematic": "fig_schematic.py",
+    "beta_lec_exp": "fig_beta_lec_exp.py",
+    "profiles": "fig_profiles.py",
+    "hr": "fig_hr.py",
+    "dissipation": "fig_dissipation.py",
+    "dissipation2": "fig_dissipation2.py",
+    "asymptotics": "fig_asymptotics.py",
+    "beta_lec_n": "fig_beta_lec_n.py",
+    "beta_min": "fig_beta_min.py",
+    "beta_lec": "fig_beta_lec.py",
+    "hr_gent": "fig_hr_gent.py",
+    "beta_gent": "fig_beta_gent.py",
+}
+USER_EXAMPLES = {
+    "getting_started": "getting_started.py",
+    "gradients": "gradients.py",
+    "fitting": "fitting.py",
+}
+EXAMPLES_ENV = "SOFTRIDGE_EXAMPLES"  # overrides where the examples folder is
+QUICK_ENV = "SOFTRIDGE_QUICK"
+
+# Parameter grids shared by the figures, so that one cache serves them all: every
+# Neo-Hookean curve over s samples (a subset of) the same s values, hence the same solves.
+S_FULL = tuple(float(10.0**k) for k in np.arange(-2.0, 3.01, 0.5))  # 1e-2 … 1e3, half decades
+S_THIN = (10.0**3.5, 1e4)  # beyond the Neo-Hookean stability limit s ≈ 2e3: recorded failures
+S_QUICK = (0.01, 1.0, 100.0, 1000.0)
+THETAS = (179.4, 120.0, 82.8)  # γ/γ_s = 0.0105, 1, 1.5: the panels of Fig. beta_lec_n
+THETAS_QUICK = (179.4, 120.0)
+N_VALUES = (0.1, 0.25, 0.5, 0.75)
+N_QUICK = (0.25, 0.5)
+
+
+def quick_default() -> bool:
+    """Quick mode from the environment: ``SOFTRIDGE_QUICK=1`` (notebooks, CI)."""
+    return os.environ.get(QUICK_ENV, "").strip().lower() in ("1", "true", "yes", "on")
+
+
+def resolution(quick: bool) -> str:
+    return "coarse" if quick else "default"
+
+
+def gamma_ratio(theta_s):
+    """γ/γ_s = 2 cos(θ_S/2) (eq. theta_s), θ_S in degrees."""
+    return 2.0 * np.cos(np.deg2rad(np.asarray(theta_s, float)) / 2.0)
+
+
+# --------------------------------------------------------------------------- locating and running examples
+def examples_dir() -> Path:
+    """The repository's ``examples/`` folder (or ``$SOFTRIDGE_EXAMPLES``)."""
+    env = os.environ.get(EXAMPLES_ENV)
+    folder = Path(env) if env else Path(__file__).resolve().parents[1] / "examples"
+    if not (folder / FIGURES["schematic"]).is_file():
+        raise FileNotFoundError(
+            f"softridge figures: the example scripts were not found in {folder} (looked for "
+            f"{FIGURES['schematic']}). They are not installed with the package: run from a source checkout "
+            f"(pip install -e .) or set {EXAMPLES_ENV}=/path/to/softridge/examples.")
+    return folder
+
+
+def load_example(name: str) -> types.ModuleType:
+    """Import an example file (a figure label, a user example name, or a file name) by path."""
+    file = FIGURES.get(name) or USER_EXAMPLES.get(name) or name
+    path = examples_dir() / file
+    if not path.is_file():
+        raise FileNotFoundError(f"softridge figures: no example {name!r} ({path} does not exist)")
+    spec = importlib.util.spec_from_file_location(f"softridge_example_{path.stem}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _select(only) -> list:
+    if not only:
+        return list(FIGURES)
+    names = [only] if isinstance(only, str) else list(only)
+    unknown = [n for n in names if n not in FIGURES]
+    if unknown:
+        raise ValueError(f"unknown figure(s) {unknown}; choose from {list(FIGURES)}")
+    return names
+
+
+def run_figures(out, quick: bool = False, only=None, cache_dir=None) -> dict:
+    """Run the figure examples into ``out/<name>/`` with one shared cache (``out/cache``
+    unless ``cache_dir``), time each and write ``out/figures.json``.
+
+    A figure that raises is recorded (status "failed", the error) and the others still
+    run. Rerunning a subset (``only``) updates those rows of an existing figures.json.
+    """
+    out = Path(out)
+    names = _select(only)
+    cache = Path(cache_dir) if cache_dir is not None else out / "cache"
+    examples_dir()  # a clear error before anything runs
+    rows = []
+    for name in names:
+        module = load_example(name)
+        target = out / name
+        t0 = time.perf_counter()
+        try:
+            numbers, status, error = module.main(out=target, quick=quick, cache_dir=cache), "ok", None
+        except Exception as err:  # one broken figure must not hide the others' results
+            numbers, status, error = {}, "failed", f"{type(err).__name__}: {err}"
+        seconds = time.perf_counter() - t0
+        files = sorted(p.relative_to(out).as_posix() for p in target.rglob("*") if p.is_file()) \
+            if target.is_dir() else []
+        rows.append({"name": name, "status": status, "seconds": round(seconds, 2), "files": files,
+                     "numbers": jsonable(numbers), "error": error})
+        print(f"[figures] {name}: {status} in {seconds:.1f} s" + (f" ({error})" if error else ""), flush=True)
+    summary = _merge(out / "figures.json", rows, quick)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "figures.json").write_text(json.dumps(summary, indent=1, allow_nan=False))
+    return summary
+
+
+def _merge(path: Path, rows: list, quick: bool) -> dict:
+    old = []
+    if path.is_file():
+        try:
+            previous = json.loads(path.read_text())
+            if previous.get("quick") == quick:
+                old = [r for r in previous.get("figures", []) if r["name"] not in {x["name"] for x in rows}]
+        except (ValueError, KeyError, TypeError):
+            old = []
+    order = {name: i for i, name in enumerate(FIGURES)}
+    figures = sorted(old + rows, key=lambda r: order.get(r["name"], len(order)))
+    return {"quick": quick, "total_seconds": round(sum(r["seconds"] for r in figures), 2),
+            "failed": [r["name"] for r in figures if r["status"] != "ok"], "figures": figures}
+
+
+def main(argv=None) -> int:
+    """``softridge figures --out DIR [--quick] [--only NAME ...]``: exit code 1 if a figure failed."""
+    p = argparse.ArgumentParser(prog="softridge figures", description="Run every figure example of the paper.")
+    p.add_argument("--out", type=Path, default=Path("figures"), help="output folder (default: figures)")
+    p.add_argument("--quick", action="store_true", default=quick_default(),
+                   help=f"coarse resolution, few points (default from ${QUICK_ENV})")
+    p.add_argument("--only", nargs="+", metavar="NAME", choices=list(FIGURES), help="run only these figures")
+    p.add_argument("--cache-dir", type=Path, default=None, help="shared cache of solves (default: OUT/cache)")
+    args = p.parse_args(argv)
+    from . import enable_x64
+
+    enable_x64()
+    summary = run_figures(args.out, quick=args.quick, only=args.only, cache_dir=args.cache_dir)
+    for r in summary["figures"]:
+        print(f"{r['name']:14s} {r['status']:6s} {r['seconds']:8.1f} s  {', '.join(r['files'])}")
+    print(f"total {summary['total_seconds']:.1f} s; wrote {args.out / 'figures.json'}")
+    return 1 if summary["failed"] else 0
+
+
+# --------------------------------------------------------------------------- helpers for the examples
+def cache_path(out, cache_dir=None) -> Path:
+    """The shared cache: ``cache_dir``, else ``<out>/../cache`` (figures run side by side share it)."""
+    return Path(cache_dir) if cache_dir is not None else Path(out).parent / "cache"
+
+
+def jsonable(value):
+    """Plain JSON values: numpy → Python, NaN/inf → None, tuples → lists, Paths → str."""
+    if isinstance(value, dict):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return jsonable(value.tolist())
+    if isinstance(value, Path):
+        return str(value)
+    if isinstance(value, (np.integer, np.bool_)):
+        return value.item()
+    if isinstance(value, (float, np.floating)):
+        return float(value) if math.isfinite(value) else None
+    return value
+
+
+def save(fig, out, name: str, numbers: dict) -> dict:
+    """Write ``<out>/<name>.png``, ``.pdf`` (the figure) and ``.json`` (``numbers``);
+    returns ``numbers`` with the written files under "files"."""
+    from .plotting import _finish
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    files = _finish(fig, out / f"{name}.png", pdf=True) + [out / f"{name}.json"]
+    numbers = dict(numbers) | {"files": [str(f) for f in files]}
+    (out / f"{name}.json").write_text(json.dumps(jsonable(numbers), indent=1, allow_nan=False))
+    return numbers
+
+
+_SOLUTIONS: dict = {}
+
+
+def ridge_solution(s: float, theta_s: float, *, resolution: str = "default", cache_dir=None,
+                   model: str = "neo-hookean", I_m: float | None = None):
+    """`softridge.solve_ridge`, memoised in this process and saved under ``cache_dir/ridges``
+    (the figures that need a whole solution — mesh, fields — share one solve)."""
+    from .ridge import solve_ridge
+    from .solution import RidgeSolution
+
+    key = f"{model}_{resolution}_s{s:.10g}_theta{theta_s:.10g}" + ("" if I_m is None else f"_Im{I_m:.10g}")
+    if key in _SOLUTIONS:
+        return _SOLUTIONS[key]
+    path = None if cache_dir is None else Path(cache_dir) / "ridges" / f"{key}.npz"
+    if path is not None and path.is_file():
+        sol = RidgeSolution.load(path)
+    else:
+        sol = solve_ridge(s, theta_s, model=model, I_m=I_m, resolution=resolution)
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            sol.save(path)
+    _SOLUTIONS[key] = sol
+    return sol
+
+
+def loglog_slope(x, y) -> float:
+    """Least-squares slope of ln y against ln x over the finite, positive points (NaN if < 2)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    ok = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0)
+    if ok.sum() < 2:
+        return float("nan")
+    return float(np.polyfit(np.log(x[ok]), np.log(y[ok]), 1)[0])
+
+
+def log_parabola_minimum(s, values) -> dict:
+    """Minimum of a curve sampled at s: the parabola in ln s through the smallest sample
+    and its two neighbours (``interior`` False when the smallest sample is at an end)."""
+    s, b = np.asarray(s, float), np.asarray(values, float)
+    ok = np.isfinite(s) & np.isfinite(b)
+    s, b = s[ok], b[ok]
+    if b.size == 0:
+        return {"beta_min": float("nan"), "s_min": float("nan"), "interior": False}
+    i = int(np.argmin(b))
+    if i == 0 or i == len(b) - 1:
+        return {"beta_min": float(b[i]), "s_min": float(s[i]), "interior": False}
+    x = np.log(s[i - 1:i + 2])
+    c = np.polyfit(x, b[i - 1:i + 2], 2)
+    xm = -c[1] / (2 * c[0])
+    return {"beta_min": float(np.polyval(c, xm)), "s_min": float(math.exp(xm)), "interior": True}
+
+
+def converged(ds, var: str):
+    """``ds[var]`` with the scenes whose solve failed (``converged == 0``) as NaN."""
+    return ds[var].where(ds["converged"] != 0)
+
+
+# --------------------------------------------------------------------------- command line of one example
+def _in_notebook() -> bool:
+    return "ipykernel" in sys.modules
+
+
+def _arg_type(hint, default):
+    """(argparse type, nargs) for a keyword of ``main``."""
+    args = [a for a in typing.get_args(hint) if a is not type(None)]
+    if typing.get_origin(hint) is tuple or isinstance(default, tuple):
+        inner = args[0] if args else (type(default[0]) if default else float)
+        return (float if inner is float else inner), "+"
+    if typing.get_origin(hint) in (typing.Union, types.UnionType):
+        for t in (float, int):
+            if t in args:
+                return t, None
+        return str, None
+    if hint in (int, float):
+        return hint, None
+    return str, None
+
+
+def cli(main, argv=None) -> dict:
+    """Run an example's ``main`` from the command line: one option per keyword
+    (``--out``, ``--quick``, ``--cache-dir``, …), typed from its annotations. In a
+    Jupyter kernel the defaults are used (the kernel's own argv is not ours)."""
+    hints = typing.get_type_hints(main)
+    doc = (inspect.getmodule(main).__doc__ or "").strip() or None
+    p = argparse.ArgumentParser(description=doc)
+    for name, par in inspect.signature(main).parameters.items():
+        flag = "--" + name.replace("_", "-")
+        if isinstance(par.default, bool):
+            p.add_argument(flag, dest=name, action=argparse.BooleanOptionalAction, default=par.default)
+            continue
+        kind, nargs = _arg_type(hints.get(name), par.default)
+        p.add_argument(flag, dest=name, type=kind, nargs=nargs, default=par.default,
+                       help=f"default: {par.default!r}")
+    args = p.parse_args([] if _in_notebook() else argv)
+    kwargs = {k: (tuple(v) if isinstance(v, list) else v) for k, v in vars(args).items()}
+    numbers = main(**kwargs)
+    for k, v in numbers.items():
+        if k != "files":
+            print(f"{k}: {json.dumps(jsonable(v))}")
+    for f in numbers.get("files", []):
+        print(f"wrote {f}")
+    return numbers
+
+
+# --------------------------------------------------------------------------- dissipation maps
+def map_grid(window: float, lines: int, points: int):
+    """(depths d = 1 − Y, X grid) of a map over |X| ≤ window, 0 < Y < 1: lines
+    geometric in d near the tip, uniform below; X geometric on both sides of the tip."""
+    depths = np.unique(np.concatenate([np.geomspace(2e-3, 0.05, lines // 3), np.linspace(0.05, 0.995, lines)]))
+    half = np.geomspace(1e-3, window, points)
+    return depths, np.concatenate([-half[::-1], [0.0], half])
+
+
+def fields_on_grid(fields, X, name: str) -> np.ndarray:
+    """One field of `softridge.dissipation_fields` (``power_density``, ``stored_energy_rate``
+    or ``dissipation_density``) interpolated along each sample line onto the abscissae
+    ``X``: an array (lines, len(X)) for a map over (X, Y = fields.Y)."""
+    values = getattr(fields, name)
+    return np.stack([np.interp(X, fields.X[i], values[i]) for i in range(values.shape[0])])
+
+
+def even_fraction(fields, name: str = "power_density") -> float:
+    """‖f(X) + f(−X)‖₁ / (2‖f‖₁) over the sample lines: 0 for a field odd in X (the
+    elastic power density, n = 0), > 0 where the travelling wave breaks the symmetry."""
+    f = getattr(fields, name)
+    if not np.allclose(fields.X, -fields.X[:, ::-1]):
+        raise ValueError("the sample lines are not symmetric in X")
+    return float(np.abs(f + f[:, ::-1]).sum() / (2.0 * np.abs(f).sum()))

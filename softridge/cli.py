@@ -1,4 +1,5 @@
-"""Command line: ``softridge ridge|beta|linear --s S --theta DEG [...]``, ``softridge fit DATA.csv``."""
+"""Command line: ``softridge ridge|beta|linear --s S --theta DEG [...]``, ``softridge fit DATA.csv``,
+``softridge sweep CONFIG.toml``."""
 
 from __future__ import annotations
 
@@ -48,7 +49,37 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("--out", type=Path, default=None, help="write OUT.png (data, fit, linear and NH curves), OUT.json")
     f.add_argument("--no-compare", action="store_true", help="skip the Neo-Hookean comparison curve (saves solves)")
     f.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
+    w = sub.add_parser("sweep", help="outputs over a parameter grid from a TOML file → NetCDF (see softridge.sweep)")
+    w.add_argument("config", type=Path, help="TOML: s, theta_s, n, I_m, model, outputs, resolution, cache_dir, out, …")
+    w.add_argument("--out", type=Path, default=None, help="result file .nc or .zarr (default: config's out, "
+                   "else CONFIG.nc)")
+    w.add_argument("--workers", type=int, default=None, help="local processes (default: config's, else one per core)")
+    w.add_argument("--cache-dir", type=Path, default=None,
+                   help="cache directory (default: config's, else CONFIG.cache)")
+    w.add_argument("--quiet", action="store_true", help="no progress bar")
+    w.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
     return p
+
+
+def _sweep(args) -> int:
+    from . import enable_x64
+    from .sweep import load_config, save_sweep, sweep
+
+    cfg = load_config(args.config)
+    out = Path(args.out or cfg.pop("out", None) or args.config.with_suffix(".nc"))
+    cfg.pop("out", None)
+    cfg["cache_dir"] = str(args.cache_dir or cfg.get("cache_dir") or args.config.with_suffix(".cache"))
+    if args.workers is not None:
+        cfg["workers"] = args.workers
+    enable_x64()
+    ds = sweep(**cfg, progress=not args.quiet)
+    save_sweep(ds, out)
+    info = {k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items() if k != "failures"}
+    print(f"{info['scenes']} scenes: {info['solved']} solved, {info['from_cache']} from the cache, "
+          f"{info['failed']} failed, {info['wall_time_s']:.1f} s; wrote {out}")
+    if args.json:
+        print(json.dumps(info | {"out": str(out), "failures": json.loads(ds.attrs["failures"])}))
+    return 0
 
 
 def _fit(args) -> int:
@@ -162,7 +193,7 @@ def main(argv=None) -> int:
 
     args = _parser().parse_args(argv)
     try:
-        return {"ridge": _ridge, "beta": _beta, "linear": _linear, "fit": _fit}[args.command](args)
+        return {"ridge": _ridge, "beta": _beta, "linear": _linear, "fit": _fit, "sweep": _sweep}[args.command](args)
     except (ValueError, OSError) as err:  # OSError: a data file or --out path that cannot be read or written
         print(f"softridge: error: {err}", file=sys.stderr)
         return 2

@@ -2,7 +2,9 @@
 
 Pipeline (each stage reuses the previous one):
   1. a base mesh sized to the scene's length scales (resolution.scene_mesh);
-  2. continuation in γ/γ_s from rest to the target on the base mesh;
+  2. continuation in γ/γ_s from rest to the target on the base mesh — or, given a
+     solution of a nearby scene (``initial_guess``, as sweeps do along s), Newton at
+     full load from that solution interpolated onto the base mesh;
   3. red refinement, exact P2 interpolation of the solution, a few Newton steps
      at full load — repeated ``refinements`` times;
   4. h_r on the last two levels gives the error estimate.
@@ -19,7 +21,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .assembly import Discretization, discretize
-from .continuation import ContinuationOptions, continuation
+from .continuation import ContinuationOptions, ContinuationRecord, continuation
 from .energy import hessian_values, hessian_vector_product, residual, strain_margin
 from .errors import SolverError
 from .material import make_material
@@ -87,8 +89,15 @@ def solve_ridge(
     *,
     newton_options: NewtonOptions = NewtonOptions(),
     continuation_options: ContinuationOptions = ContinuationOptions(),
+    initial_guess: RidgeSolution | None = None,
 ) -> RidgeSolution:
     """Static wetting ridge for s = γ_s/(GH) and solid angle θ_S (degrees).
+
+    ``initial_guess``: a solution of a nearby scene with the same model (a neighbour
+    in a sweep). Newton then starts at full load from its fields interpolated onto
+    this scene's base mesh; when that fails the load continuation from rest runs as
+    usual, so the result never depends on the guess beyond the solver tolerance.
+    ``timings["warm_start"]`` says whether the guess was used.
 
     Raises ValueError for parameters out of range (before any compute) and
     SolverError, with diagnostics, when a solve does not converge.
@@ -96,6 +105,8 @@ def solve_ridge(
     params = validate_parameters(s, theta_s, model, I_m)
     res = get_resolution(resolution)
     _check_options(newton_options=newton_options, continuation_options=continuation_options)
+    if initial_guess is not None and not isinstance(initial_guess, RidgeSolution):
+        raise TypeError(f"initial_guess must be a RidgeSolution or None, got {type(initial_guess).__name__}")
     _require_x64()
     t_start = time.perf_counter()
     material = make_material(params.model, params.I_m)
@@ -105,15 +116,22 @@ def solve_ridge(
     t0 = time.perf_counter()
     disc = discretize(scene_mesh(params, res))
     timings["mesh"] += time.perf_counter() - t0
+    warm = None
+    if initial_guess is not None and initial_guess.parameters.model == params.model:
+        warm = _warm_start(disc, material, params, initial_guess, newton_options)
+    timings["warm_start"] = warm is not None
     try:
-        z, factor, stats, rec = continuation(
+        if warm is not None:
+            z, factor, stats, rec = warm
+        else:
+            z, factor, stats, rec = continuation(
             lambda lam: newton_problem(disc, material, params.s, lam),
-            _tangent_rhs(disc, params.s),
-            _rest_state(disc),
-            load,
-            newton_options,
-            continuation_options,
-        )
+                _tangent_rhs(disc, params.s),
+                _rest_state(disc),
+                load,
+                newton_options,
+                continuation_options,
+            )
     except SolverError as err:
         err.diagnostics.update(level=0, dofs=disc.n_dofs, parameters=params.to_dict())
         raise
@@ -171,6 +189,33 @@ def solve_ridge(
         previous_displacement=previous,
         workspace={"discretization": disc, "factorization": factor, "state": z},
     )
+
+
+def _interpolated_state(disc: Discretization, guess: RidgeSolution) -> np.ndarray:
+    """The guess's fields at this mesh's nodes; beyond its domain (a narrower scene)
+    the layer is at rest (u = 0, p = G), as at the guess's clamped wall."""
+    nodes, verts = disc.mesh.nodes, disc.mesh.vertices
+    u = np.zeros_like(nodes)
+    p = np.ones(len(verts))
+    inside = nodes[:, 0] <= guess.mesh.width
+    u[inside] = guess.displacement_at(nodes[inside])
+    inside = verts[:, 0] <= guess.mesh.width
+    p[inside] = guess.pressure_at(verts[inside])
+    return disc.reduce(u, p)
+
+
+def _warm_start(disc, material, params, guess: RidgeSolution, newton_options):
+    """(z, factorization, stats, record) from Newton at full load started at the
+    interpolated guess, or None when Newton does not converge from there."""
+    z0 = _interpolated_state(disc, guess)
+    problem = newton_problem(disc, material, params.s, params.gamma_ratio)
+    if not problem.admissible(z0):
+        return None
+    z, st, factor = newton(problem, z0, newton_options)
+    if not st.converged:
+        return None
+    rec = ContinuationRecord(loads=[params.gamma_ratio], iterations=[st.iterations])
+    return z, factor, st, rec
 
 
 def workspace(solution: RidgeSolution):

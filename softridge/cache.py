@@ -1,0 +1,127 @@
+"""On-disk cache of static solutions and their outputs, one entry per scene.
+
+An entry is keyed by a hash of everything its numbers depend on: the parameters,
+the model, the resolution (all of its fields, so custom resolutions are safe) and the
+library version. It holds ``<key>.json`` (the outputs computed so far, e.g. h_r and
+β for each n and sampling, plus a SHA-256 of themselves and of the solution file) and
+``<key>.npz`` (the `RidgeSolution`). Files are written to a temporary name and
+renamed, so a killed process leaves either the old entry or the new one, never half
+of one. An entry that fails its checksums is reported as missing and recomputed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+
+from .parameters import RidgeParameters
+from .resolution import Resolution
+from .solution import RidgeSolution
+
+CACHE_FORMAT = 1
+
+
+def scene_key(params: RidgeParameters, resolution: Resolution, version: str) -> str:
+    """Hex digest naming a scene's entry (floats by repr: exact, not rounded)."""
+    spec = {
+        "format": CACHE_FORMAT,
+        "version": version,
+        "s": repr(float(params.s)),
+        "theta_s": repr(float(params.theta_s)),
+        "model": params.model,
+        "I_m": None if params.I_m is None else repr(float(params.I_m)),
+        "resolution": dataclasses.asdict(resolution),
+    }
+    return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:32]
+
+
+def _digest(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+@dataclasses.dataclass(frozen=True)
+class SceneCache:
+    """A cache directory (created on first write)."""
+
+    root: Path
+
+    def __post_init__(self):
+        object.__setattr__(self, "root", Path(self.root))
+        if self.root.exists() and not self.root.is_dir():
+            raise ValueError(f"cache_dir must be a directory, got the file {str(self.root)!r}")
+
+    def _paths(self, key: str) -> tuple[Path, Path]:
+        return self.root / f"{key}.json", self.root / f"{key}.npz"
+
+    def outputs(self, key: str) -> dict:
+        """The outputs stored for a scene ({} when none, or when the entry is corrupt)."""
+        meta, _ = self._paths(key)
+        try:
+            record = json.loads(meta.read_bytes())
+            body = json.dumps(record["outputs"], sort_keys=True).encode()
+            if record.get("format") != CACHE_FORMAT or record["sha256"] != _digest(body):
+                raise ValueError("checksum mismatch")
+            return dict(record["outputs"])
+        except FileNotFoundError:
+            return {}
+        except (ValueError, KeyError, TypeError, UnicodeDecodeError):
+            self._discard(key)
+            return {}
+
+    def solution(self, key: str) -> RidgeSolution | None:
+        """The stored solution, or None when absent or when it fails its checksum."""
+        meta, npz = self._paths(key)
+        try:
+            record = json.loads(meta.read_bytes())
+            expected = record["solution_sha256"]
+            data = npz.read_bytes()
+        except (FileNotFoundError, ValueError, KeyError, TypeError, UnicodeDecodeError):
+            return None
+        if expected is None or _digest(data) != expected:
+            self._discard(key)
+            return None
+        try:
+            return RidgeSolution.load(npz)
+        except Exception:  # an npz that passes its hash but not the loader: a format change
+            self._discard(key)
+            return None
+
+    def store(self, key: str, outputs: dict, solution: RidgeSolution | None = None) -> None:
+        """Write a scene's outputs (merged over what is stored) and optionally its solution."""
+        self.root.mkdir(parents=True, exist_ok=True)
+        meta, npz = self._paths(key)
+        merged = self.outputs(key) | outputs
+        sha = None
+        try:
+            sha = json.loads(meta.read_bytes()).get("solution_sha256")
+        except (FileNotFoundError, ValueError, AttributeError):
+            pass
+        if solution is not None:
+            tmp = npz.with_name(npz.stem + ".writing.npz")
+            solution.save(tmp)
+            data = tmp.read_bytes()
+            os.replace(tmp, npz)
+            sha = _digest(data)
+        body = json.dumps(merged, sort_keys=True)
+        record = {"format": CACHE_FORMAT, "outputs": json.loads(body), "sha256": _digest(body.encode()),
+                  "solution_sha256": sha}
+        _atomic_write(meta, json.dumps(record).encode())
+
+    def _discard(self, key: str) -> None:
+        for p in self._paths(key):
+            p.unlink(missing_ok=True)

@@ -23,4 +23,5 @@ bench: $(BIN)/softridge
 	$(BIN)/python benchmarks/bench_gradients.py
 	$(BIN)/python benchmarks/bench_convergence.py
 	$(BIN)/python benchmarks/bench_stability.py
+	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/summary.py

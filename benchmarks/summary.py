@@ -133,6 +133,19 @@ def main() -> str:
             lines += [f"| {r['model']} | {r['I_m']} | {r['theta_s']} | {r['s']:g} | {r['status']} | "
                       f"{r.get('error') or '; '.join(r.get('problems', []))} |" for r in refused]
             lines.append("")
+    sw = _load("sweep.json")
+    if sw:
+        r = sw["runs"]
+        lines += ["## Parameter sweep", "",
+                  f"β(s) at θ_S = {sw['theta_s']:g}° for n ∈ {sw['n']}, {len(sw['s'])} values of s in "
+                  f"[{sw['s'][0]:g}, {sw['s'][-1]:g}], resolution {sw['resolution']} (`bench_sweep.py`; each "
+                  "run a fresh process, JIT compilation included).", "",
+                  "| run | wall time (s) | static solves | from cache | warm starts | workers |",
+                  "|---|---|---|---|---|---|"]
+        lines += [f"| {name.replace('_', ' ')} | {x['wall_s']:.1f} | {x['solved']} | {x['from_cache']} | "
+                  f"{x['warm_starts']} | {x['workers']} |" for name, x in r.items()]
+        lines += ["", f"2 workers: {sw['speedup_2_workers']:.2f}× the speed of one; "
+                  f"cache {sw['cache_size_MB']:.1f} MB.", ""]
     lines += ["## Not yet measured", "",
               "A peer solver side by side (scikit-fem / FEniCSx at matched h_r accuracy) and the β cost against "
               "the number of sample points for an alternative (sum-of-exponentials) scheme.", ""]

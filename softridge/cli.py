@@ -1,5 +1,5 @@
 """Command line: ``softridge ridge|beta|linear --s S --theta DEG [...]``, ``softridge fit DATA.csv``,
-``softridge sweep CONFIG.toml``."""
+``softridge sweep CONFIG.toml``, ``softridge figures --out DIR [--quick]``."""
 
 from __future__ import annotations
 
@@ -58,6 +58,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="cache directory (default: config's, else CONFIG.cache)")
     w.add_argument("--quiet", action="store_true", help="no progress bar")
     w.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
+    # parsed by softridge.figures (listed here for --help)
+    sub.add_parser("figures", help="regenerate every figure of the paper: figures --out DIR [--quick] [--only NAME …]",
+                   add_help=False)
     return p
 
 
@@ -191,6 +194,11 @@ def _ridge(args) -> int:
 def main(argv=None) -> int:
     from .errors import SolverError
 
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["figures"]:
+        from .figures import main as figures
+
+        return figures(argv[1:])
     args = _parser().parse_args(argv)
     try:
         return {"ridge": _ridge, "beta": _beta, "linear": _linear, "fit": _fit, "sweep": _sweep}[args.command](args)

@@ -13,13 +13,13 @@
 
 # %%
 import json
-import math
 import time
 from pathlib import Path
 
 import numpy as np
 
 import softridge
+from softridge.figures import log_parabola_minimum
 
 
 def scan(theta: float, s_values, ns, resolution: str, **model) -> list:
@@ -40,16 +40,9 @@ def scan(theta: float, s_values, ns, resolution: str, **model) -> list:
 
 
 def beta_min(rows, k):
+    """β_min of column k: the parabola in ln s of `softridge.figures.log_parabola_minimum`."""
     ok = [r for r in rows if "beta" in r]
-    s = np.array([r["s"] for r in ok])
-    b = np.array([r["beta"][k] for r in ok])
-    i = int(np.argmin(b))
-    if i == 0 or i == len(b) - 1:
-        return {"beta_min": float(b[i]), "s_min": float(s[i]), "interior": False}
-    x = np.log(s[i - 1:i + 2])
-    c = np.polyfit(x, b[i - 1:i + 2], 2)
-    xm = -c[1] / (2 * c[0])
-    return {"beta_min": float(np.polyval(c, xm)), "s_min": float(math.exp(xm)), "interior": True}
+    return log_parabola_minimum([r["s"] for r in ok], [r["beta"][k] for r in ok])
 
 
 def main(resolution: str = "default", out: Path = Path("out"), ns: tuple = (0.1, 0.25, 0.5, 0.75),

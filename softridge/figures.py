@@ -61,6 +61,10 @@ THETAS = (179.4, 120.0, 82.8)  # γ/γ_s = 0.0105, 1, 1.5: the panels of Fig. be
 THETAS_QUICK = (179.4, 120.0)
 N_VALUES = (0.1, 0.25, 0.5, 0.75)
 N_QUICK = (0.25, 0.5)
+I_M = (5.0, 10.0, 20.0, 50.0)  # Gent's extensibility limits (Figs. hr_gent, beta_gent)
+I_M_QUICK = (10.0,)
+S_GENT = tuple(v for v in S_FULL if v >= 1.0) + S_THIN  # Gent = Neo-Hookean for thick layers
+S_GENT_QUICK = (100.0, float(10.0**2.5), 1000.0)
 
 
 def quick_default() -> bool:
@@ -214,29 +218,55 @@ def save(fig, out, name: str, numbers: dict) -> dict:
     return numbers
 
 
+def sweep_options(quick: bool, out, cache_dir=None, workers: int | None = None) -> dict:
+    """The keywords every figure passes to `softridge.sweep`: the resolution of the mode,
+    the shared cache, and the workers — in quick mode one (this process: the JIT
+    caches of earlier figures are reused and no process is spawned for seconds of work)."""
+    return {"resolution": resolution(quick), "cache_dir": cache_path(out, cache_dir),
+            "workers": 1 if (quick and workers is None) else workers, "progress": not quick}
+
+
 _SOLUTIONS: dict = {}
 
 
 def ridge_solution(s: float, theta_s: float, *, resolution: str = "default", cache_dir=None,
                    model: str = "neo-hookean", I_m: float | None = None):
-    """`softridge.solve_ridge`, memoised in this process and saved under ``cache_dir/ridges``
-    (the figures that need a whole solution — mesh, fields — share one solve)."""
+    """One whole static solution (mesh and fields), memoised in this process. With
+    ``cache_dir`` it is the very entry of `softridge.sweep`'s cache, so figures that
+    draw fields (schematic, dissipation) share the solve with the curves over s."""
+    from . import __version__
+    from .cache import SceneCache, scene_key
+    from .parameters import validate_parameters
+    from .resolution import get_resolution
     from .ridge import solve_ridge
-    from .solution import RidgeSolution
+    from .sweep import sweep
 
-    key = f"{model}_{resolution}_s{s:.10g}_theta{theta_s:.10g}" + ("" if I_m is None else f"_Im{I_m:.10g}")
+    params = validate_parameters(s, theta_s, model, I_m)
+    key = (params.s, params.theta_s, params.model, params.I_m, resolution, cache_dir and str(cache_dir))
     if key in _SOLUTIONS:
         return _SOLUTIONS[key]
-    path = None if cache_dir is None else Path(cache_dir) / "ridges" / f"{key}.npz"
-    if path is not None and path.is_file():
-        sol = RidgeSolution.load(path)
-    else:
+    if cache_dir is None:
         sol = solve_ridge(s, theta_s, model=model, I_m=I_m, resolution=resolution)
-        if path is not None:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            sol.save(path)
+    else:
+        sweep([s], [theta_s], model=model, I_m=None if I_m is None else [I_m], outputs=("ridge_height",),
+              resolution=resolution, cache_dir=cache_dir, workers=1, progress=False)
+        sol = SceneCache(Path(cache_dir)).solution(scene_key(params, get_resolution(resolution), __version__))
+        if sol is None:
+            raise RuntimeError(f"the sweep cache {cache_dir} holds no solution for {params}")
     _SOLUTIONS[key] = sol
     return sol
+
+
+def thick_layer_ridge_height(s):
+    """The x ln x guide of Figs. hr and hr_gent: linear theory's thick-layer limit of
+    h_r γ_s/(γH) = (s/π) ∫₀^∞ K/(1 + sQ²K) dQ → (s/π)(½ ln(1/s) + c) as s → 0, i.e.
+    h_r ≈ (γ/2πG) ln(GH/γ_s) + const (two-dimensional elasticity); c from `linear`."""
+    from .linear import ridge_height
+
+    tiny = 1e-8
+    c = math.pi * float(ridge_height(tiny, 1.0)) / tiny - 0.5 * math.log(1.0 / tiny)
+    s = np.asarray(s, float)
+    return s / math.pi * (0.5 * np.log(1.0 / s) + c)
 
 
 def loglog_slope(x, y) -> float:

@@ -138,6 +138,23 @@ def diverging_map(ax, X, Y, Z, label=None, fig=None, decades: int = 3, cmap: str
     return art
 
 
+def ridge_height_guides(ax, s_min: float, s_max: float) -> None:
+    """The guides of Figs. hr and hr_gent on axes of h_r γ_s/(γH) against s: the
+    thick-layer x ln x law of linear theory (blue, s ≤ 0.3; `figures.thick_layer_ridge_height`)
+    and a 1/4 slope triangle (eq. lin_ridgeheight) over the decade below ``s_max``,
+    drawn under the linear-theory curve."""
+    import numpy as np
+
+    from .figures import thick_layer_ridge_height
+    from .linear import ridge_height
+
+    x = np.geomspace(s_min, min(0.3, s_max), 40)
+    ax.plot(x, thick_layer_ridge_height(x), "-", color="tab:blue", lw=2.2, alpha=0.6,
+            label=r"$\frac{s}{2\pi}\ln\frac{1}{s}$ + const (thick layers)")
+    start = s_max / 100.0
+    slope_triangle(ax, start, 0.4 * float(ridge_height(start, 1.0)), 0.25, decades=1.0, label=r"$1/4$", below=True)
+
+
 def plot_profile(solution, path=None, ax=None, mirror: bool = True):
     """Deformed free surface y(x) in units of H, mirrored to the full ridge."""
     prof = solution.surface_profile()

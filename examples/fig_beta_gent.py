@@ -1,0 +1,87 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Fig. beta_gent — finite extensibility makes β vanish for thin layers
+#
+# With the Gent solid (eq. W_Gent) the metric tensors in eq. (beta_num), and their
+# derivatives, stay bounded however thin the layer, so β is bounded by the prefactor
+# of eq. (beta_num): β ≲ (γ_s/GH)^{n−1} (eq. gent_beta_scaling) → 0 as H → 0, unlike
+# the Neo-Hookean solid and linear theory, which keep a minimum. θ_S = 120°, n = 0.25;
+# β/β_∞ against HG/γ_s as in Fig. beta_lec (β_∞: Neo-Hookean at s = 0.01; Gent and
+# Neo-Hookean coincide for thick layers). The triangle is the power law
+# (HG/γ_s)^{1−n} of eq. (gent_beta_scaling).
+
+# %%
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+import softridge
+from softridge import figures, plotting
+
+QUICK_DEFAULT = figures.quick_default()
+
+
+# %%
+def thin_slope(s, beta) -> float:
+    """d ln β / d ln s over the two thinnest converged layers (eq. gent_beta_scaling: → n − 1)."""
+    ok = np.flatnonzero(np.isfinite(beta))
+    return figures.loglog_slope(s[ok[-2:]], beta[ok[-2:]])
+
+
+# %%
+def main(out: str | Path = "out/beta_gent", quick: bool = QUICK_DEFAULT, cache_dir: str | Path | None = None,
+         I_m: tuple[float, ...] | None = None, theta_s: float = 120.0, n: float = 0.25,
+         workers: int | None = None) -> dict:
+    softridge.enable_x64()
+    I_m = I_m or (figures.I_M_QUICK if quick else figures.I_M)
+    opts = figures.sweep_options(quick, out, cache_dir, workers)
+    s_nh = figures.S_QUICK if quick else figures.S_FULL
+    s_gent = figures.S_GENT_QUICK if quick else figures.S_GENT
+    nh = softridge.sweep(s=s_nh, theta_s=[theta_s], n=[n], outputs=("beta",), on_failure="record", **opts)
+    gent = softridge.sweep(s=s_gent, theta_s=[theta_s], n=[n], I_m=I_m, model="gent", outputs=("beta",),
+                           on_failure="record", **opts)
+    lin = softridge.sweep(s=np.geomspace(min(s_nh), max(s_nh + s_gent), 120), theta_s=[theta_s], n=[n],
+                          outputs=("beta_linear", "beta_hat_inf"), **opts)
+    b_nh = figures.converged(nh, "beta").isel(theta_s=0, n=0).values
+    beta_inf = float(b_nh[0])  # s = 0.01: the thick-layer plateau
+    fig, ax = plotting.subplots(size=(4.8, 3.5))
+    lin_curve = (lin["beta_linear"] / lin["beta_hat_inf"]).isel(theta_s=0, n=0)
+    ax.loglog(1.0 / lin["s"].values, lin_curve, "-", color="tab:red", lw=1.0, label="linear theory")
+    ax.loglog(1.0 / nh["s"].values, b_nh / beta_inf, "o-", color="k", mfc="none", label="Neo-Hookean")
+    numbers = {"resolution": nh.attrs["resolution"], "theta_s": theta_s, "n": n, "beta_inf": beta_inf,
+               "s_neo_hookean": nh["s"].values, "beta_neo_hookean": b_nh,
+               "thin_slope_neo_hookean": thin_slope(nh["s"].values, b_nh), "expected_slope": n - 1.0,
+               "s_gent": gent["s"].values, "gent": {}}
+    colour, _ = plotting.colour_scale(gent["I_m"].values, cmap="winter")
+    for im in gent["I_m"].values:
+        b = figures.converged(gent, "beta").sel(theta_s=theta_s, n=n, I_m=im).values
+        ax.loglog(1.0 / gent["s"].values, b / beta_inf, "s-", ms=3, color=colour(im), label=rf"Gent, $I_m = {im:g}$")
+        numbers["gent"][f"{im:g}"] = {"beta": b, "thin_slope": thin_slope(gent["s"].values, b),
+                                      "log_slopes": np.diff(np.log(b)) / np.diff(np.log(gent["s"].values))}
+    lowest = np.nanmin([v["beta"] for v in numbers["gent"].values()]) / beta_inf
+    plotting.slope_triangle(ax, 1.0 / max(s_gent), 0.5 * lowest, 1.0 - n, decades=0.5, label=rf"$1 - n = {1 - n:g}$",
+                            below=True)
+    ax.set(xlabel=r"$HG/\gamma_s$", ylabel=r"$\beta/\beta_\infty$")
+    ax.set_title(rf"$\theta_S = {theta_s:g}^\circ$, $n = {n:g}$", loc="right")
+    ax.legend(fontsize=7)
+    numbers["failures"] = {"gent": gent.attrs["failures"], "neo_hookean": nh.attrs["failures"]}
+    return figures.save(fig, out, "beta_gent", numbers)
+
+
+# %%
+if __name__ == "__main__":
+    figures.cli(main)

@@ -1,0 +1,84 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Fig. beta_lec_n — β/β̂_∞ against s for several n, three solid angles
+#
+# The dissipation factor β of the translated static ridge (eq. beta_num, symbols)
+# against linear theory β̂ (eq. beta_lin, lines), both normalised by the half-space value
+# of linear theory β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2) — not fitted. Panels:
+# **(a)** θ_S = 179.4° (small deformations: the numerics must match linear theory, a
+# validation of the scheme), **(b)** θ_S = 120°, **(c)** θ_S = 82.8°. As the ridge
+# sharpens, β_∞ departs from β̂_∞ and the minimum of β over s deepens.
+#
+# Chasset–Thirion rheology (eq. CT_fourier) with exponent n.
+
+# %%
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+import softridge
+from softridge import figures, plotting
+
+QUICK_DEFAULT = figures.quick_default()
+
+
+# %% [markdown]
+# Two sweeps: β on the (coarse) grid of static solves — one solve per (s, θ_S) serves
+# every n — and linear theory on a dense grid (no solve).
+
+# %%
+def normalised(ds, var: str):
+    return figures.converged(ds, var) / ds["beta_hat_inf"] if var == "beta" else ds[var] / ds["beta_hat_inf"]
+
+
+# %%
+def main(out: str | Path = "out/beta_lec_n", quick: bool = QUICK_DEFAULT, cache_dir: str | Path | None = None,
+         s: tuple[float, ...] | None = None, theta_s: tuple[float, ...] | None = None,
+         n: tuple[float, ...] | None = None, workers: int | None = None) -> dict:
+    softridge.enable_x64()
+    s = s or (figures.S_QUICK if quick else figures.S_FULL)
+    theta_s = theta_s or (figures.THETAS_QUICK if quick else figures.THETAS)
+    n = n or (figures.N_QUICK if quick else figures.N_VALUES)
+    opts = figures.sweep_options(quick, out, cache_dir, workers)
+    ds = softridge.sweep(s=s, theta_s=theta_s, n=n, outputs=("beta", "beta_hat_inf"), on_failure="record", **opts)
+    dense = np.geomspace(min(s), max(s), 60)
+    lin = softridge.sweep(s=dense, theta_s=theta_s, n=n, outputs=("beta_linear", "beta_hat_inf"), **opts)
+    ratio, ratio_lin = normalised(ds, "beta"), normalised(lin, "beta_linear")
+    at_data = normalised(softridge.sweep(s=s, theta_s=theta_s, n=n, outputs=("beta_linear", "beta_hat_inf"), **opts),
+                         "beta_linear")
+    fig, axes = plotting.subplots(1, len(theta_s), size=(2.7 * len(theta_s) + 0.6, 3.0), sharey=True)
+    axes = np.atleast_1d(axes)
+    numbers = {"resolution": ds.attrs["resolution"], "s": ds["s"].values, "n": ds["n"].values, "theta_s": {}}
+    for k, (ax, th) in enumerate(zip(axes, ds["theta_s"].values, strict=True)):
+        for j, nv in enumerate(ds["n"].values):
+            c = f"C{j}"
+            ax.semilogx(dense, ratio_lin.sel(theta_s=th, n=nv), "-", color=c, lw=1.0)
+            ax.semilogx(s, ratio.sel(theta_s=th, n=nv), "o", color=c, mfc="none", label=rf"$n = {nv:g}$")
+        ax.set_title(rf"$\theta_S = {th:g}^\circ$", loc="right")
+        ax.set_xlabel(r"$\gamma_s/GH$")
+        plotting.panel_label(ax, f"({'abcdef'[k]})")
+        numbers["theta_s"][f"{th:g}"] = {"beta_over_beta_hat_inf": ratio.sel(theta_s=th).values,
+                                         "beta_over_linear": (ratio / at_data).sel(theta_s=th).values,
+                                         "beta_error": ds["beta_error"].sel(theta_s=th).values}
+    axes[0].set_ylabel(r"$\beta/\hat\beta_\infty$")
+    axes[0].legend(fontsize=7, title="symbols: numerics\nlines: linear theory", title_fontsize=7)
+    return figures.save(fig, out, "beta_lec_n", numbers)
+
+
+# %%
+if __name__ == "__main__":
+    figures.cli(main)

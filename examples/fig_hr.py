@@ -1,0 +1,88 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Fig. hr — ridge height against s = γ_s/(GH) for several θ_S
+#
+# The ridge height h_r (vertical displacement of the contact line) scaled by γ_s/γ,
+# i.e. h_r γ_s/(γH), collapses the Neo-Hookean results for all solid angles θ_S. Two
+# regimes, both predicted by linear theory (`softridge.linear.ridge_height`, grey):
+#
+# * thick layers (s ≪ 1): h_r ≈ (γ/2πG) ln(GH/γ_s), the "x ln x" law in these units
+#   (blue line, `figures.thick_layer_ridge_height`);
+# * thin layers (s ≫ 1): h_r/H ~ (γ/γ_s) s^{1/4}, eq. (lin_ridgeheight) (triangle):
+#   large deformation keeps linear theory's exponent although strains h_r/H diverge.
+#
+# Neo-Hookean solves at s ≳ 2e3 do not converge: the sweep records them (NaN) and the
+# plot skips them; the full mode still asks for s = 10^3.5 and 10^4 to show where.
+
+# %%
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+import softridge
+from softridge import figures, plotting
+
+QUICK_DEFAULT = figures.quick_default()
+
+
+# %% [markdown]
+# The thin-layer exponent is measured as the log-log slope through the two thinnest
+# converged layers of each θ_S.
+
+# %%
+def thin_slope(s, height) -> float:
+    ok = np.flatnonzero(np.isfinite(height))
+    return figures.loglog_slope(s[ok[-2:]], height[ok[-2:]])
+
+
+# %%
+def main(out: str | Path = "out/hr", quick: bool = QUICK_DEFAULT, cache_dir: str | Path | None = None,
+         s: tuple[float, ...] | None = None, theta_s: tuple[float, ...] | None = None,
+         workers: int | None = None) -> dict:
+    softridge.enable_x64()
+    s = s or (figures.S_QUICK if quick else figures.S_FULL + figures.S_THIN)
+    theta_s = theta_s or (figures.THETAS_QUICK if quick else figures.THETAS)
+    ds = softridge.sweep(s=s, theta_s=theta_s, outputs=("ridge_height", "ridge_height_linear"), on_failure="record",
+                         **figures.sweep_options(quick, out, cache_dir, workers))
+    S = ds["s"].values
+    scaled = figures.converged(ds, "ridge_height") / ds["gamma_ratio"]  # h_r γ_s/(γH)
+    fig, ax = plotting.subplots(size=(4.6, 3.4))
+    fine = np.geomspace(S.min(), S.max(), 80)
+    ax.loglog(fine, np.asarray(softridge.linear.ridge_height(fine, 1.0)), "-", color="0.6", lw=0.9,
+              label="linear theory")
+    markers = "os^vD"
+    slopes = {}
+    for k, th in enumerate(ds["theta_s"].values):
+        y = scaled.sel(theta_s=th).values
+        ax.loglog(S, y, markers[k % 5], mfc="none", color=f"C{k + 1}", label=rf"$\theta_S = {th:g}^\circ$")
+        slopes[f"{th:g}"] = thin_slope(S, y)
+    plotting.ridge_height_guides(ax, S.min(), S.max())
+    ax.set_xlabel(r"$\gamma_s/GH$")
+    ax.set_ylabel(r"$h_r\gamma_s/\gamma H$")
+    ax.legend(fontsize=7)
+    linear_ratio = (scaled / (ds["ridge_height_linear"] / ds["gamma_ratio"])).values
+    numbers = {"resolution": ds.attrs["resolution"], "s": S, "theta_s": ds["theta_s"].values,
+               "scaled_ridge_height": scaled.values, "thin_slope": slopes,
+               "thick_over_guide": (scaled.isel(s=0) / figures.thick_layer_ridge_height(S[0])).values,
+               "over_linear_theory": linear_ratio, "converged": ds["converged"].values,
+               "failures": ds.attrs["failed"]}
+    return figures.save(fig, out, "hr", numbers)
+
+
+# %%
+if __name__ == "__main__":
+    figures.cli(main)

@@ -13,7 +13,14 @@ import time
 import numpy as np
 
 from . import linear
-from .dissipation import SAMPLINGS, beta_from_displacement, beta_parts, get_sampling, line_sampling, validate_n
+from .dissipation import (
+    SAMPLINGS,
+    beta_from_displacement,
+    beta_parts_of_fields,
+    get_sampling,
+    line_sampling,
+    validate_n,
+)
 from .parameters import validate_parameters
 from .ridge import solve_ridge
 from .solution import RidgeSolution
@@ -100,17 +107,19 @@ def beta(s, theta_s, n, model="neo-hookean", I_m=None, *, solution: RidgeSolutio
     ls_coarse = line_sampling(solution, coarse)
     g = solution.parameters.gamma_ratio
     s = solution.s
+    # the solution and its next-coarser level on the same lines share the pair weights
+    fields = [solution.displacement] + ([solution.previous_displacement]
+                                        if solution.previous_displacement is not None else [])
+    fields = np.stack(fields)
     values, errors, parts = [], [], []
     for nv in ns:
-        b, tip_error = (float(x) for x in beta_parts(solution.displacement, ls, s, g, nv)[:2])
+        bs, tips = (np.asarray(x) for x in beta_parts_of_fields(fields, ls, s, g, nv)[:2])
+        b, tip_error = float(bs[0]), float(tips[0])
         if not np.isfinite(b):
             raise FloatingPointError(f"β is not finite for n = {nv}; the static solution may be unconverged")
         part = {"tip": tip_error,
-                "sampling": abs(b - float(beta_from_displacement(solution.displacement, ls_coarse, s, g, nv)))}
-        if solution.previous_displacement is not None:
-            part["mesh"] = abs(b - float(beta_from_displacement(solution.previous_displacement, ls, s, g, nv)))
-        else:
-            part["mesh"] = float("nan")
+                "sampling": abs(b - float(beta_from_displacement(solution.displacement, ls_coarse, s, g, nv))),
+                "mesh": abs(b - float(bs[1])) if len(bs) > 1 else float("nan")}
         values.append(b)
         errors.append(sum(part.values()))
         parts.append(part)

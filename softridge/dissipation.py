@@ -263,11 +263,12 @@ def _pair_weights(x, n):
     return jnp.where(far, gauss, exact / (dx[:, None] * dx[None, :]))
 
 
-def _line_integral(x, C, Cinv, n):
-    """∫ dX ∫_{X̃>X} dX̃ 𝒢_ij′(X) 𝒢^{ij}′(X̃) (X̃ − X)^{−n} on one line."""
-    dC = jnp.diff(_components(C), axis=0) * _CONTRACT
-    dB = jnp.diff(_components(Cinv), axis=0)
-    return jnp.einsum("mc,mk,kc->", dC, _pair_weights(x, n), dB)
+def _line_integrals(x, C, Cinv, n):
+    """∫ dX ∫_{X̃>X} dX̃ 𝒢_ij′(X) 𝒢^{ij}′(X̃) (X̃ − X)^{−n} on one line, for each of k
+    fields (C: (k, P, 2, 2)); the pair weights, the costly part, are formed once."""
+    dC = jnp.diff(_components(C), axis=1) * _CONTRACT
+    dB = jnp.diff(_components(Cinv), axis=1)
+    return jnp.einsum("fmc,mk,fkc->f", dC, _pair_weights(x, n), dB)
 
 
 def prefactor(s, gamma_ratio, n):
@@ -276,12 +277,14 @@ def prefactor(s, gamma_ratio, n):
 
 
 def _beta_from_metric(X, C, Cinv, depths, y_weights, tip_lines, s, gamma_ratio, n):
-    lines = jax.lax.map(lambda args: _line_integral(*args, n), (X, C, Cinv))
+    """β of k fields at once: X (L, P), C and Cinv (k, L, P, 2, 2)."""
+    lines = jax.lax.map(lambda args: _line_integrals(*args, n),
+                        (X, jnp.moveaxis(C, 0, 1), jnp.moveaxis(Cinv, 0, 1))).T  # (k, L)
     # Above the first line of each rule the line integral follows the tip law ∝ d^{−n}
-    # (eq. epsilonasymptotic integrated along a line); B[i] starts i octaves deep.
-    top = lines[tip_lines] * depths[tip_lines] / (1.0 - n)
-    B = prefactor(s, gamma_ratio, n) * (y_weights @ lines + top)
-    beta, tip_error = _tip_extrapolation(B)
+    # (eq. epsilonasymptotic integrated along a line); B[:, i] starts i octaves deep.
+    top = lines[:, tip_lines] * depths[tip_lines] / (1.0 - n)
+    B = prefactor(s, gamma_ratio, n) * (lines @ y_weights.T + top)
+    beta, tip_error = jax.vmap(_tip_extrapolation)(B)
     return beta, tip_error, B, lines
 
 
@@ -312,12 +315,19 @@ def beta_from_displacement(u, ls: LineSampling, s, gamma_ratio, n):
     return beta_parts(u, ls, s, gamma_ratio, n)[0]
 
 
-@jax.jit
 def beta_parts(u, ls: LineSampling, s, gamma_ratio, n):
     """(β, uncertainty of its tip extrapolation, β with the tip law from 0…3 octaves
-    below the first line, the line integrals) — jitted once per mesh size."""
-    X, C, Cinv = metric_on_lines(u, ls)
-    return _beta_from_metric(X, C, Cinv, jnp.asarray(ls.depths), jnp.asarray(ls.y_weights),
+    below the first line, the line integrals) of one displacement field."""
+    return tuple(x[0] for x in beta_parts_of_fields(jnp.asarray(u)[None], ls, s, gamma_ratio, n))
+
+
+@jax.jit
+def beta_parts_of_fields(us, ls: LineSampling, s, gamma_ratio, n):
+    """`beta_parts` of k displacement fields us (k, n_nodes, 2) on the same sampling:
+    the pair weights of each line are shared (a solution and its coarser-level field
+    for the mesh error cost little more than one) — jitted once per mesh size and k."""
+    X, C, Cinv = jax.vmap(metric_on_lines, in_axes=(0, None))(us, ls)
+    return _beta_from_metric(X[0], C, Cinv, jnp.asarray(ls.depths), jnp.asarray(ls.y_weights),
                              jnp.asarray(ls.tip_lines), s, gamma_ratio, n)
 
 

@@ -251,10 +251,10 @@ def _pair_weights(x, n):
     intervals I_m = [x_m, x_{m+1}] of one line (exact; Gauss 2×2 for far pairs)."""
     a, b = x[:-1], x[1:]
     dx = b - a
-    A, B = a[:, None], b[:, None]  # X interval (rows)
-    Ap, Bp = a[None, :], b[None, :]  # X̃ interval (columns)
-    exact = _k2(Bp - A, n) - _k2(Bp - B, n) - _k2(Ap - A, n) + _k2(Ap - B, n)
-    gap = Ap - B
+    # the four corners of every pair of intervals are node pairs: one table of k₂
+    K2 = _k2(x[None, :] - x[:, None], n)  # K2[p, q] = k₂(x_q − x_p)
+    exact = K2[:-1, 1:] - K2[1:, 1:] - K2[:-1, :-1] + K2[1:, :-1]
+    gap = a[None, :] - b[:, None]
     far = gap > _FAR * jnp.maximum(dx[:, None], dx[None, :])
     t, w = _GL2
     xg = a[:, None] + dx[:, None] * t[None, :]  # (m, 2) Gauss points of every interval

@@ -31,6 +31,15 @@ def test_linear_limit(solve, s):
     assert np.all(np.abs(ratio - 1.0) < 0.01), ratio
 
 
+def test_extreme_exponents_stay_accurate(solve):
+    """n → 0 (β → 0 linearly) and n → 1 (Γ(1 − n) and β̂_∞ ∝ 1/(1 − n) blow up): at 179.4° the
+    linear theory holds, and β meets it within its own error estimate (and within 1%)."""
+    sol = solve(1.0, 179.4, resolution="default")
+    res = beta(1.0, 179.4, [0.01, 0.99], solution=sol)
+    for b, bl, err in zip(res.beta, res.beta_linear, res.error_estimate, strict=True):
+        assert abs(b - bl) < err and abs(b / bl - 1.0) < 0.01, (b, bl, err)
+
+
 def test_large_deformation_exceeds_linear_at_120(solve):
     """At θ_S = 120°, s = 1 large deformation raises β above linear theory (Fig. beta_lec_n b),
     and the error estimate is small against that difference."""

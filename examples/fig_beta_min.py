@@ -67,6 +67,9 @@ def main(out: str | Path = "out/beta_min", quick: bool = QUICK_DEFAULT, cache_di
                           **opts)
     beta_inf = (figures.converged(thick, "beta") / thick["beta_hat_inf"]).isel(s=0)
     (b_min, s_min), (b_min_lin, s_min_lin) = minima(ds, "beta"), minima(lin, "beta_linear")
+    # linear theory sampled like the numerics: β_min/β̂_min free of the grid's parabola error
+    same_grid = minima(softridge.sweep(s=s, theta_s=theta_min, n=n, outputs=("beta_linear",), **opts),
+                       "beta_linear")[0]
 
     fig, (ax, bx) = plotting.subplots(1, 2, size=(7.4, 3.0))
     for j, nv in enumerate(thick["n"].values):
@@ -86,7 +89,7 @@ def main(out: str | Path = "out/beta_min", quick: bool = QUICK_DEFAULT, cache_di
     numbers = {"resolution": ds.attrs["resolution"], "n": ds["n"].values, "thick_s": THICK,
                "theta_inf": thick["theta_s"].values, "beta_inf_over_beta_hat_inf": beta_inf.values,
                "theta_min": ds["theta_s"].values, "beta_min": b_min, "s_min": s_min, "beta_min_linear": b_min_lin,
-               "s_min_linear": s_min_lin}
+               "s_min_linear": s_min_lin, "beta_min_over_linear_same_grid": b_min / same_grid}
     return figures.save(fig, out, "beta_min", numbers)
 
 

@@ -59,6 +59,14 @@ def tip_zoom(solution, n: float, size: float, lines: int, points: int, sampling:
     return X, fields.Y, eps, np.asarray(asym), np.asarray(R)
 
 
+def epsilon_centroid(fields) -> float:
+    """Mean X of ε over the sample lines, weighted by ε·dX: < 0 when the dissipation is
+    skewed to the left, where the contact line has passed."""
+    w = np.array([np.trapezoid(e, x) for x, e in zip(fields.X, fields.dissipation_density, strict=True)])
+    m = np.array([np.trapezoid(e * x, x) for x, e in zip(fields.X, fields.dissipation_density, strict=True)])
+    return float(m.sum() / w.sum())
+
+
 def zoom_panel(fig, ax, X, Y, eps, asym, levels: int = 6) -> None:
     from matplotlib import colors
 
@@ -105,6 +113,7 @@ def main(out: str | Path = "out/dissipation2", quick: bool = QUICK_DEFAULT, cach
                "tip_ratio_median": float(np.median(eps[ring] / asym[ring])),
                "tip_ratio_quartiles": np.quantile(eps[ring] / asym[ring], [0.25, 0.75]),
                "stored_energy_rate_even_fraction": figures.even_fraction(fields, "stored_energy_rate"),
+               "epsilon_centroid_X": epsilon_centroid(fields),
                "zoom_R_range": [0.1 * zoom * s, 0.5 * zoom * s]}
     return figures.save(fig, out, "dissipation2", numbers)
 

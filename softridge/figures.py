@@ -207,14 +207,14 @@ def jsonable(value):
 
 def save(fig, out, name: str, numbers: dict) -> dict:
     """Write ``<out>/<name>.png``, ``.pdf`` (the figure) and ``.json`` (``numbers``);
-    returns ``numbers`` with the written files under "files"."""
+    returns what the JSON holds (plain Python values, NaN as None), files under "files"."""
     from .plotting import _finish
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     files = _finish(fig, out / f"{name}.png", pdf=True) + [out / f"{name}.json"]
-    numbers = dict(numbers) | {"files": [str(f) for f in files]}
-    (out / f"{name}.json").write_text(json.dumps(jsonable(numbers), indent=1, allow_nan=False))
+    numbers = jsonable(dict(numbers) | {"files": [str(f) for f in files]})
+    (out / f"{name}.json").write_text(json.dumps(numbers, indent=1, allow_nan=False))
     return numbers
 
 

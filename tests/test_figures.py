@@ -1,0 +1,240 @@
+"""Every example of examples/ runs in quick mode, writes its figure and numbers, opens as a
+notebook, and its key numbers are those of the physics (not numbers copied from a run).
+
+The examples share one module-scoped sweep cache, so a scene solved for one figure
+(profiles) is reused by the next (hr, beta_lec_n, …), as in `softridge figures`.
+"""
+
+import json
+import math
+import re
+
+import jupytext
+import numpy as np
+import pytest
+
+from softridge import figures
+
+EXAMPLES = figures.FIGURES | figures.USER_EXAMPLES
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("figure_cache")
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory, cache):
+    """run(name) → (output folder, key numbers) of the example in quick mode, once per module."""
+    root = tmp_path_factory.mktemp("figures")
+    done = {}
+
+    def _run(name):
+        if name not in done:
+            module = figures.load_example(name)
+            extra = {"cache_dir": cache} if name in figures.FIGURES else {}
+            done[name] = (root / name, module.main(out=root / name, quick=True, **extra))
+        return done[name]
+
+    return _run
+
+
+def _leaves(value):
+    if isinstance(value, dict):
+        for v in value.values():
+            yield from _leaves(v)
+    elif isinstance(value, list):
+        for v in value:
+            yield from _leaves(v)
+    else:
+        yield value
+
+
+def test_registry_covers_the_papers_numerical_figures():
+    tex = (figures.examples_dir().parent / ".." / "shared" / "paper" / "wetting_ridge_dissipation.tex").resolve()
+    labels = set(re.findall(r"\\label\{fig:(\w+)\}", tex.read_text())) if tex.is_file() else set(figures.FIGURES)
+    assert labels - {"sketch"} == set(figures.FIGURES)  # fig:sketch is a drawing, not a computation
+    for name, file in figures.FIGURES.items():
+        assert file == f"fig_{name}.py" and (figures.examples_dir() / file).is_file()
+
+
+@pytest.mark.parametrize("name", list(EXAMPLES))
+def test_example_is_a_percent_notebook(name):
+    path = figures.examples_dir() / EXAMPLES[name]
+    nb = jupytext.read(path)
+    assert nb.metadata["jupytext"]["text_representation"]["format_name"] == "percent"
+    code = "\n".join(c.source for c in nb.cells if c.cell_type == "code")
+    markdown = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
+    assert sum(c.cell_type == "code" for c in nb.cells) >= 2 and markdown.startswith("# ")
+    assert "def main(" in code and "softridge.enable_x64()" in code and '__name__ == "__main__"' in code
+    assert re.search(r"eq\. \(?\w+", markdown), "markdown cells should cite the paper's equation labels"
+    if name in figures.FIGURES:
+        assert f"Fig. {name}" in markdown
+
+
+@pytest.mark.parametrize("name", list(EXAMPLES))
+def test_example_writes_png_pdf_json(run, name):
+    out, numbers = run(name)
+    png, pdf, js = (out / f"{name}.{ext}" for ext in ("png", "pdf", "json"))
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size < 300_000
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+    saved = json.loads(js.read_text())
+    assert set(saved) == set(numbers)
+    values = [v for v in _leaves({k: v for k, v in saved.items() if k != "files"}) if not isinstance(v, str)]
+    allowed_none = {"fitting"}  # fit_beta reports no standard error for parameters it did not fit
+    assert name in allowed_none or None not in values, f"{name}: a NaN/inf number in its JSON"
+    assert all(math.isfinite(v) for v in values if isinstance(v, float))
+
+
+# ---------------------------------------------------------------------------- physics of each figure
+def test_schematic_tip_obeys_neumann(run):
+    _, r = run("schematic")
+    assert r["tip_angle"] == pytest.approx(r["theta_s"], abs=0.5)
+    assert 0.0 < r["ridge_height"] < 1.0 and r["max_displacement"] == pytest.approx(r["ridge_height"], rel=0.05)
+
+
+def test_beta_lec_exp_linear_theory(run, tmp_path):
+    _, r = run("beta_lec_exp")
+    assert r["beta_linear_positive"] and r["data_points"] == 0
+    assert r["beta_linear_thick_over_inf"] == pytest.approx(1.0, abs=2e-3)  # β̂ → β̂_∞ for thick layers
+    assert 1e-3 < r["GH_over_gamma_s_at_min"] < 1.0 and r["beta_linear_min"] < r["beta_hat_inf"]
+    data = figures.examples_dir() / "data" / "synthetic_beta_gent.csv"
+    with_data = figures.load_example("beta_lec_exp").main(out=tmp_path, quick=True, cache_dir=tmp_path / "c", data=data)
+    assert with_data["data_points"] == 10 and with_data["n"] == pytest.approx(0.3)  # n from the file's header
+
+
+def test_profiles_collapse_for_thin_layers(run):
+    _, r = run("profiles")
+    assert np.all(np.diff(r["ridge_height"]) > 0)
+    assert r["collapse_thin"] < 0.25 * r["collapse_thick"]
+
+
+def test_hr_thin_layer_exponent_and_linear_limit(run):
+    _, r = run("hr")
+    for theta, slope in r["thin_slope"].items():
+        assert slope == pytest.approx(0.25, abs=0.05), theta  # eq. lin_ridgeheight
+    assert np.allclose(r["thick_over_guide"], 1.0, atol=0.05)  # the x ln x law of thick layers
+    i = r["theta_s"].index(179.4)
+    assert np.allclose(np.array(r["over_linear_theory"])[:, i], 1.0, atol=0.01)  # small deformation = linear
+
+
+def test_dissipation_elastic_power_is_odd(run):
+    _, r = run("dissipation")
+    assert r["n=0"]["even_fraction"] < 0.02  # all stored energy is released again
+    assert r["n=0.25"]["even_fraction"] > 10 * r["n=0"]["even_fraction"]
+    assert r["n=0"]["stored_ahead"] > 0.0 and r["n=0.25"]["stored_ahead"] > 0.0
+
+
+def test_dissipation2_tip_and_skew(run):
+    _, r = run("dissipation2")
+    assert 0.7 < r["tip_ratio_median"] < 1.3  # eq. epsilonasymptotic without fitted parameters
+    assert r["epsilon_centroid_X"] < 0.0  # skewed to where the contact line has passed
+    assert r["stored_energy_rate_even_fraction"] > 0.05  # D𝒲/Dt is not left-right antisymmetric
+
+
+def test_asymptotics_exponent(run):
+    _, r = run("asymptotics")
+    for n in (0.25, 0.5):
+        tip = r[f"n={n:g}"]
+        assert tip["exponent"] == pytest.approx(tip["expected_exponent"], abs=0.15)
+        assert 0.7 < tip["ratio_median_fit_range"] < 1.3
+
+
+def test_beta_lec_n_matches_linear_theory_at_179_4(run):
+    _, r = run("beta_lec_n")
+    small = r["theta_s"]["179.4"]
+    assert np.allclose(small["beta_over_beta_hat_inf"][0], 1.0, atol=0.02)  # β → β̂_∞ for thick layers
+    assert np.allclose(small["beta_over_linear"], 1.0, atol=0.02)  # the whole curve: a validation
+    sharp = r["theta_s"]["120"]
+    assert np.all(np.array(sharp["beta_over_beta_hat_inf"][0]) > 1.05)  # β_∞ departs from β̂_∞
+
+
+def test_beta_min_deepens_for_sharp_ridges(run):
+    _, r = run("beta_min")
+    inf = np.array(r["beta_inf_over_beta_hat_inf"])
+    i, j = r["theta_inf"].index(179.4), r["theta_inf"].index(120.0)
+    assert np.allclose(inf[i], 1.0, atol=0.02) and np.all(inf[j] > 1.05) and np.all(np.diff(inf[j]) > 0)
+    ratio = np.array(r["beta_min_over_linear_same_grid"])
+    assert np.allclose(ratio[r["theta_min"].index(179.4)], 1.0, atol=0.03)
+    assert np.all(ratio[r["theta_min"].index(120.0)] < 0.95)
+
+
+def test_beta_lec_large_deformation_lowers_the_minimum(run):
+    _, r = run("beta_lec")
+    assert r["minimum_large_deformation"]["min"] < r["minimum_linear"]["min"] < 1.0
+
+
+def test_hr_gent_saturates(run):
+    _, r = run("hr_gent")
+    for im, g in r["gent"].items():
+        assert g["thin_slope"] < r["thin_slope_neo_hookean"] - 0.05, im  # the 1/4 law breaks down
+        nh = r["neo_hookean"][r["s_neo_hookean"].index(r["s_gent"][1])]
+        assert g["at_profile_s"] < nh
+
+
+def test_beta_gent_vanishes_for_thin_layers(run):
+    _, r = run("beta_gent")
+    assert r["thin_slope_neo_hookean"] > 0.0  # Neo-Hookean: past its minimum, β rises again
+    for im, g in r["gent"].items():
+        assert r["expected_slope"] - 0.05 < g["thin_slope"] < 0.0, im  # eq. gent_beta_scaling bounds the fall
+
+
+def test_getting_started(run):
+    _, r = run("getting_started")
+    assert r["tip_angle"] == pytest.approx(120.0, abs=0.5)
+    assert 0.0 < r["beta_error"] < 0.1 * r["beta"] and r["beta"] == pytest.approx(r["beta_linear"], rel=0.2)
+
+
+def test_gradients_agree_with_finite_differences(run):
+    _, r = run("gradients")
+    assert all(v < 1e-6 for v in r["best_relative_difference"].values()), r["best_relative_difference"]
+
+
+def test_fitting_recovers_the_synthetic_exponent(run):
+    _, r = run("fitting")
+    assert r["synthetic"] and r["converged"] and r["fitted"] == ["n"]
+    assert r["n"] == pytest.approx(float(r["true"]["n"]), abs=0.03)
+
+
+# ---------------------------------------------------------------------------- the runner and its command line
+def test_run_figures_writes_summary_and_reuses_cache(tmp_path, cache):
+    summary = figures.run_figures(tmp_path, quick=True, only=["beta_lec_exp"], cache_dir=cache)
+    saved = json.loads((tmp_path / "figures.json").read_text())
+    assert saved == summary and saved["quick"] is True and saved["failed"] == []
+    row = saved["figures"][0]
+    assert row["name"] == "beta_lec_exp" and row["status"] == "ok" and row["seconds"] > 0
+    assert {f"beta_lec_exp/beta_lec_exp.{e}" for e in ("png", "pdf", "json")} <= set(row["files"])
+    assert row["numbers"]["beta_linear_positive"] is True
+    assert figures.main(["--out", str(tmp_path), "--quick", "--only", "beta_lec_exp", "--cache-dir", str(cache)]) == 0
+
+
+def test_run_figures_records_a_failing_figure(tmp_path, monkeypatch):
+    class Broken:
+        @staticmethod
+        def main(**kwargs):
+            raise RuntimeError("broken on purpose")
+
+    monkeypatch.setattr(figures, "load_example", lambda name: Broken)
+    summary = figures.run_figures(tmp_path, quick=True, only=["schematic", "hr"])
+    assert summary["failed"] == ["schematic", "hr"]
+    assert "broken on purpose" in summary["figures"][0]["error"]
+    assert figures.main(["--out", str(tmp_path), "--quick", "--only", "hr"]) == 1
+
+
+def test_runner_errors_are_clear(tmp_path, monkeypatch):
+    with pytest.raises(ValueError, match="unknown figure"):
+        figures.run_figures(tmp_path, only=["no_such_figure"])
+    monkeypatch.setenv(figures.EXAMPLES_ENV, str(tmp_path))
+    with pytest.raises(FileNotFoundError, match="not installed with the package"):
+        figures.run_figures(tmp_path, quick=True)
+
+
+def test_quick_default_and_example_command_line(tmp_path, monkeypatch, cache):
+    monkeypatch.setenv(figures.QUICK_ENV, "1")
+    assert figures.quick_default()
+    monkeypatch.setenv(figures.QUICK_ENV, "0")
+    assert not figures.quick_default()
+    module = figures.load_example("beta_lec_exp")
+    numbers = figures.cli(module.main, ["--out", str(tmp_path), "--quick", "--n", "0.5", "--theta-s", "150",
+                                        "--cache-dir", str(cache)])
+    assert numbers["n"] == 0.5 and numbers["theta_s"] == 150.0 and (tmp_path / "beta_lec_exp.png").is_file()

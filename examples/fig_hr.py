@@ -24,7 +24,7 @@
 #   large deformation keeps linear theory's exponent although strains h_r/H diverge.
 #
 # Neo-Hookean solves at s ≳ 2e3 do not converge: the sweep records them (NaN) and the
-# plot skips them; the full mode still asks for s = 10^3.5 and 10^4 to show where.
+# plot skips them; the full mode still asks for s = 10^3.5 to show where.
 
 # %%
 from __future__ import annotations

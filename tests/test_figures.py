@@ -238,3 +238,22 @@ def test_quick_default_and_example_command_line(tmp_path, monkeypatch, cache):
     numbers = figures.cli(module.main, ["--out", str(tmp_path), "--quick", "--n", "0.5", "--theta-s", "150",
                                         "--cache-dir", str(cache)])
     assert numbers["n"] == 0.5 and numbers["theta_s"] == 150.0 and (tmp_path / "beta_lec_exp.png").is_file()
+
+
+def test_notebook_cells_run_in_a_kernel_like_namespace(tmp_path, monkeypatch):
+    """Executed cell by cell as Jupyter would (``__name__ == "__main__"``, the kernel's own
+    argv), an example runs with its defaults and SOFTRIDGE_QUICK=1."""
+    import sys
+    import types
+
+    nb = jupytext.read(figures.examples_dir() / figures.FIGURES["beta_lec_exp"])
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv(figures.QUICK_ENV, "1")
+    monkeypatch.setattr(sys, "argv", ["ipykernel_launcher.py", "-f", "/tmp/kernel-1234.json"])
+    monkeypatch.setitem(sys.modules, "ipykernel", types.ModuleType("ipykernel"))
+    namespace = {"__name__": "__main__"}
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            exec(compile(cell.source, "<cell>", "exec"), namespace)
+    assert namespace["QUICK_DEFAULT"] is True
+    assert (tmp_path / "out" / "beta_lec_exp" / "beta_lec_exp.png").is_file()

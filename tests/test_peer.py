@@ -1,0 +1,54 @@
+"""The scikit-fem peer solver of benchmarks/bench_peer.py solves softridge's discrete problem.
+
+Skipped without scikit-fem (CI installs .[dev] only; `pip install softridge[peer]`).
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("skfem")
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+import bench_peer  # noqa: E402
+
+from softridge.assembly import discretize  # noqa: E402
+from softridge.material import NeoHookean  # noqa: E402
+from softridge.mesh import graded_mesh  # noqa: E402
+from softridge.newton import newton  # noqa: E402
+from softridge.ridge import newton_problem  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def small():
+    mesh = graded_mesh(1e-3, 2.0, 2, np.array([0.5, 1.0, 2.0]))
+    return mesh, bench_peer.PeerProblem(mesh)
+
+
+def test_same_discrete_equations(small):
+    mesh, problem = small
+    assert bench_peer.check_midpoints(mesh, problem.basis, bench_peer.dof_map(mesh, problem.basis)) < 1e-15
+    out = bench_peer.check_against_softridge(mesh, problem)
+    assert out["same_constraints"] and out["tip_dof_matches"]
+    assert out["residual_rel_diff"] < 1e-12
+    assert out["tangent_rel_diff"] < 1e-12
+
+
+def test_tangent_is_the_derivative_of_the_residual(small):
+    errors = bench_peer.check_tangent_fd(small[1], eps=(1e-5, 1e-6))
+    assert errors["1e-06"] < 1e-5
+    assert errors["1e-06"] < 0.05 * errors["1e-05"]  # second order in ε
+
+
+def test_same_ridge_height_at_small_load(small):
+    mesh, problem = small
+    load = 0.25
+    x, _, ok, _, _ = bench_peer.newton(problem, problem.rest_state(), load)
+    assert ok
+    disc = discretize(mesh)
+    rest = disc.reduce(np.zeros((mesh.n_nodes, 2)), np.ones(mesh.n_vertices))  # p = G
+    z, st, _ = newton(newton_problem(disc, NeoHookean(), bench_peer.S, load), rest)
+    assert st.converged
+    h_sr = z[int(disc.arrays.tip_uy)]
+    assert abs(x[problem.tip_uy] - h_sr) <= 1e-10 * abs(h_sr)

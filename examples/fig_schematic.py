@@ -76,15 +76,15 @@ def draw_tensions(ax, tip, tip_angle: float, gamma_ratio: float, length: float) 
 
 
 # %% [markdown]
-# `main` solves one scene (cached on disk in `cache_dir`, shared with the dissipation
-# figures), draws it and writes `schematic.png`, `.pdf` and `.json`.
+# `main` solves one scene (cached on disk in `cache_dir`, shared with the other figures),
+# draws it and writes `schematic.png`, `.pdf` and `.json`.
 
 # %%
 def main(out: str | Path = "out/schematic", quick: bool = QUICK_DEFAULT, cache_dir: str | Path | None = None,
-         s: float = 1.0, theta_s: float = 120.0, window: float = 1.5) -> dict:
+         s: float = 1.0, theta_s: float = 120.0, window: float = 1.5, resolution: str = "coarse") -> dict:
     softridge.enable_x64()
-    sol = figures.ridge_solution(s, theta_s, resolution=figures.resolution(quick),
-                                 cache_dir=figures.cache_path(out, cache_dir))
+    # the paper draws a coarse, non-refined mesh: the same in quick and full mode
+    sol = figures.ridge_solution(s, theta_s, resolution=resolution, cache_dir=figures.cache_path(out, cache_dir))
     ref, cur, tri = mesh_lines(sol.mesh, sol.displacement, window)
     fig, ax = plotting.subplots(size=(5.0, 2.9))
     ax.triplot(ref[:, 0], ref[:, 1], tri, color="0.75", lw=0.3)

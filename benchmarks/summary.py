@@ -192,9 +192,32 @@ def main() -> str:
                   f"{x['warm_starts']} | {x['workers']} |" for name, x in r.items()]
         lines += ["", f"2 workers: {sw['speedup_2_workers']:.2f}× the speed of one; "
                   f"cache {sw['cache_size_MB']:.1f} MB.", ""]
+    peer = _load("peer.json")
+    if peer:
+        lines += ["## A peer side by side: scikit-fem", "",
+                  f"θ_S = 120°, s = 1, Neo-Hookean, on softridge's own meshes (`bench_peer.py`, scikit-fem "
+                  f"{peer['skfem_version']}, `pip install softridge[peer]`). Both codes solve the same discrete "
+                  "equations (residual and tangent agree dof by dof to 1e-15 on a random state), so matched "
+                  "accuracy is the same mesh; h_r error against the finest level is softridge's from the ladder. "
+                  "`skfem`: continuation on the final mesh; `skfem levels`: softridge's schedule (base-mesh "
+                  "continuation, then one Newton solve per level); both plain Newton with a fresh SuperLU each "
+                  "step. Ratios are scikit-fem time / softridge time.", "",
+                  "| resolution | DOFs | h_r error | solver | h_r | rel. diff | Newton its | cold [s] | warm [s] | "
+                  "ratio cold | ratio warm |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in peer["resolutions"]:
+            for name in ("softridge", "skfem", "skfem_levels"):
+                x = r.get(name)
+                if not x:
+                    continue
+                rel = f"{x['h_r_rel_diff']:.1e}" if "h_r_rel_diff" in x else "—"
+                ratios = (f"{x['ratio_cold']:.2f} | {x['ratio_warm']:.2f}" if "ratio_cold" in x else "— | —")
+                lines.append(f"| {r['resolution']} | {r['dofs']} | {r['softridge_h_r_error_vs_finest']:.1e} | "
+                             f"{name.replace('_', ' ')} | {x['ridge_height']:.12f} | {rel} | "
+                             f"{x['newton_iterations']} | {x['cold_s']:.2f} | {x['warm_s']:.2f} | {ratios} |")
+        lines.append("")
     lines += ["## Not yet measured", "",
-              "A peer solver side by side (scikit-fem / FEniCSx at matched h_r accuracy) and the β cost against "
-              "the number of sample points for an alternative (sum-of-exponentials) scheme.", ""]
+              "A faster scheme for the travelling-wave integral (sum of exponentials) against the product "
+              "integration used now.", ""]
     text = "\n".join(lines)
     (HERE / "README.md").write_text(text)
     return text

@@ -20,7 +20,7 @@ from .parameters import RidgeParameters
 from .resolution import PRESETS, Resolution
 from .ridge import resolve_ridge, solve_ridge
 from .solution import RidgeSolution
-from .sweep import load_sweep, save_sweep, sweep
+from .sweep import cached_solution, load_sweep, save_sweep, sweep
 from .units import Experiment, force_at
 
 __version__ = "0.1.0"
@@ -57,6 +57,7 @@ __all__ = [
     "SolverError",
     "enable_x64",
     "solve_ridge",
+    "cached_solution",
     "load_sweep",
     "save_sweep",
     "sweep",

@@ -106,6 +106,8 @@ class SceneCache:
         self.root.mkdir(parents=True, exist_ok=True)
         meta, npz = self._paths(key)
         merged = self.outputs(key) | outputs
+        if "failure" not in outputs:
+            merged.pop("failure", None)  # a successful retry replaces the failure
         sha = None
         try:
             sha = json.loads(meta.read_bytes()).get("solution_sha256")

@@ -234,12 +234,9 @@ def ridge_solution(s: float, theta_s: float, *, resolution: str = "default", cac
     """One whole static solution (mesh and fields), memoised in this process. With
     ``cache_dir`` it is the very entry of `softridge.sweep`'s cache, so figures that
     draw fields (schematic, dissipation) share the solve with the curves over s."""
-    from . import __version__
-    from .cache import SceneCache, scene_key
     from .parameters import validate_parameters
-    from .resolution import get_resolution
     from .ridge import solve_ridge
-    from .sweep import sweep
+    from .sweep import cached_solution, sweep
 
     params = validate_parameters(s, theta_s, model, I_m)
     key = (params.s, params.theta_s, params.model, params.I_m, resolution, cache_dir and str(cache_dir))
@@ -250,7 +247,7 @@ def ridge_solution(s: float, theta_s: float, *, resolution: str = "default", cac
     else:
         sweep([s], [theta_s], model=model, I_m=None if I_m is None else [I_m], outputs=("ridge_height",),
               resolution=resolution, cache_dir=cache_dir, workers=1, progress=False)
-        sol = SceneCache(Path(cache_dir)).solution(scene_key(params, get_resolution(resolution), __version__))
+        sol = cached_solution(s, theta_s, model, I_m, resolution, cache_dir=cache_dir)
         if sol is None:
             raise RuntimeError(f"the sweep cache {cache_dir} holds no solution for {params}")
     _SOLUTIONS[key] = sol

@@ -60,6 +60,7 @@ class SceneTask:
     cache_root: str | None
     version: str
     keep_solution: bool  # hand the solution on to the next scene of the chain
+    retry_failed: bool = False  # recompute a scene whose failure is cached
 
     @property
     def key(self) -> str:
@@ -80,6 +81,8 @@ def _beta_key(sampling: Sampling, n: float) -> str:
 
 
 def _missing(task: SceneTask, stored: dict) -> tuple[list, list]:
+    if "failure" in stored and not task.retry_failed:
+        return [], []  # a cached failure: nothing to compute unless asked to retry
     static = [o for o in task.static if (o if o != "profile" else f"profile[{PROFILE_POINTS}]") not in stored]
     if "ridge_height" not in stored and task.ns:
         static.append("ridge_height")  # every scene records its static numbers
@@ -128,6 +131,8 @@ def run_scene(task: SceneTask, start=None) -> SceneResult:
     stored = cache.outputs(task.key) if cache else {}
     static, ns = _missing(task, stored)
     if not static and not ns:
+        if "failure" in stored:
+            return SceneResult(stored, None, solved=False, from_cache=True, error=stored["failure"])
         sol = cache.solution(task.key) if task.keep_solution else None
         return SceneResult(stored, sol, solved=False, from_cache=True)
     sol = cache.solution(task.key) if cache else None
@@ -145,7 +150,10 @@ def run_scene(task: SceneTask, start=None) -> SceneResult:
             for n, b, e in zip(res.n, res.beta, res.error_estimate, strict=True):
                 new[_beta_key(task.sampling, n)] = [b, e]
     except (SolverError, FloatingPointError) as err:
-        return SceneResult(stored, None, solved=True, from_cache=False, error=f"{type(err).__name__}: {err}")
+        message = f"{type(err).__name__}: {err}"
+        if cache:  # a rerun reports it without solving again (retry_failed=True solves again)
+            cache.store(task.key, {"failure": message})
+        return SceneResult(stored, None, solved=True, from_cache=False, error=message)
     if cache:
         cache.store(task.key, new, sol if solved else None)
     keep = dataclasses.replace(sol, workspace={}) if task.keep_solution else None  # factorisations do not pickle
@@ -191,6 +199,14 @@ def _check_outputs(outputs, n) -> tuple:
     return outputs
 
 
+def cached_solution(s, theta_s, model: str = "neo-hookean", I_m=None, resolution="default", *, cache_dir):
+    """The `RidgeSolution` a sweep stored in ``cache_dir`` for this scene, or None."""
+    from . import __version__
+
+    params = validate_parameters(s, theta_s, model, I_m)
+    return SceneCache(Path(cache_dir)).solution(scene_key(params, get_resolution(resolution), __version__))
+
+
 def _check_workers(workers, client):
     if client is not None:
         if not (hasattr(client, "submit") and hasattr(client, "gather")):
@@ -221,6 +237,7 @@ def sweep(
     cache_dir=None,
     workers: int | None = None,
     on_failure: str = "raise",
+    retry_failed: bool = False,
 ):
     """Requested outputs over the grid s × θ_S (degrees) × n × I_m, as an ``xarray.Dataset``.
 
@@ -235,6 +252,8 @@ def sweep(
     ``workers``: local processes (None: one per CPU core, at most one per scene to
     compute; 1: in this process). ``client``: a dask.distributed.Client instead.
     ``cache_dir``: keep solutions and outputs on disk (reruns and resumes reuse them).
+    Failures are cached too: a rerun reports them without solving again, unless
+    ``retry_failed=True``.
     ``sampling`` (β) defaults to the preset named like ``resolution``.
     """
     import xarray as xr
@@ -258,6 +277,8 @@ def sweep(
                                                                else "default"))
     if on_failure not in ("raise", "record"):
         raise ValueError(f"on_failure must be 'raise' or 'record', got {on_failure!r}")
+    if not isinstance(retry_failed, bool):
+        raise ValueError(f"retry_failed must be True or False, got {retry_failed!r}")
     workers = _check_workers(workers, client)
     cache = None if cache_dir is None else SceneCache(Path(cache_dir))
     for th in theta_vals:  # every scene in range before any compute
@@ -272,7 +293,8 @@ def sweep(
         for th in theta_vals:
             for im in im_vals:
                 chains.append([SceneTask(RidgeParameters(sv, th, model, im), res, static, ns,
-                                         smp if ns else None, str(cache.root) if cache else None, __version__, True)
+                                         smp if ns else None, str(cache.root) if cache else None, __version__, True,
+                                         bool(retry_failed))
                                for sv in sorted(s_vals)])
     results, stats = _run(chains, cache, workers, client, progress, on_failure)
 
@@ -408,14 +430,17 @@ def _run(chains, cache, workers, client, progress, on_failure):
     if not chains:
         return results, stats
     pending = []  # chains of tasks that need a worker, each with its neighbour's cache key
+    failed = []
     for chain in chains:
         todo, previous = [], None
         for task in chain:
             stored = cache.outputs(task.key) if cache else {}
             missing = _missing(task, stored)
             if cache and not any(missing):
-                results[task] = SceneResult(stored, None, solved=False, from_cache=True)
+                results[task] = SceneResult(stored, None, solved=False, from_cache=True, error=stored.get("failure"))
                 stats["from_cache"] += 1
+                if "failure" in stored:
+                    failed.append((task, stored["failure"]))
             else:
                 todo.append((task, previous))
             previous = task.key if cache else None
@@ -425,7 +450,6 @@ def _run(chains, cache, workers, client, progress, on_failure):
     if workers is None and client is None:
         workers = max(1, min(os.cpu_count() or 1, total))
     bar = _progress_bar(total, progress)
-    failed = []
 
     def record(task, r: SceneResult):
         results[task] = r
@@ -515,7 +539,7 @@ def _run_dask(client, pending: list, record) -> None:
 # configuration files and saving
 
 CONFIG_KEYS = ("s", "theta_s", "n", "I_m", "model", "outputs", "resolution", "sampling", "cache_dir", "workers",
-               "on_failure", "out")
+               "on_failure", "retry_failed", "out")
 
 
 def _axis(name: str, value):

@@ -107,12 +107,13 @@ def test_corrupt_entries_are_detected_and_recomputed(cached, tmp_path):
     np.testing.assert_allclose(ds.beta.sel(n=NS).values, cached[1].beta.values, rtol=1e-9)
 
 
-def test_failures_are_recorded_or_raised(monkeypatch, tmp_path):
+def test_failures_are_recorded_or_raised_and_cached(monkeypatch, tmp_path):
     import softridge.ridge as ridge
 
-    real = ridge.solve_ridge
+    real, calls = ridge.solve_ridge, []
 
     def flaky(s, *args, **kwargs):
+        calls.append(s)
         if s == S[1]:
             raise SolverError("synthetic failure", {"s": s})
         return real(s, *args, **kwargs)
@@ -123,10 +124,22 @@ def test_failures_are_recorded_or_raised(monkeypatch, tmp_path):
     assert list(ds.converged.values[:, 0]) == [1, 0]
     assert np.isnan(ds.ridge_height.values[1, 0]) and np.isfinite(ds.ridge_height.values[0, 0])
     assert "synthetic failure" in json.loads(ds.attrs["failures"])[0]["error"]
-    with pytest.raises(SolverError, match="1 scene"):
+    assert calls == S[:2]
+    # the failure is cached: a rerun raises (or records) it without solving again
+    with pytest.raises(SolverError, match="1 scene.*synthetic failure"):
         softridge.sweep(S[:2], THETA, outputs="ridge_height", resolution="coarse", workers=1, progress=False,
                         cache_dir=tmp_path)
-    assert len(list(tmp_path.glob("*.json"))) == 1  # the converged scene stays cached, the failure is not
+    assert calls == S[:2]
+    assert softridge.cached_solution(S[0], THETA, resolution="coarse", cache_dir=tmp_path) is not None
+    assert softridge.cached_solution(S[1], THETA, resolution="coarse", cache_dir=tmp_path) is None
+    # retry_failed solves it again; now it converges and replaces the failure
+    monkeypatch.setattr(ridge, "solve_ridge", real)
+    ds = softridge.sweep(S[:2], THETA, outputs="ridge_height", resolution="coarse", workers=1, progress=False,
+                         cache_dir=tmp_path, retry_failed=True)
+    assert list(ds.converged.values[:, 0]) == [1, 1] and ds.attrs["solved"] == 1
+    again = softridge.sweep(S[:2], THETA, outputs="ridge_height", resolution="coarse", workers=1, progress=False,
+                            cache_dir=tmp_path)
+    assert again.attrs["from_cache"] == 2 and again.attrs["failed"] == 0
 
 
 @pytest.mark.parametrize(
@@ -142,6 +155,7 @@ def test_failures_are_recorded_or_raised(monkeypatch, tmp_path):
         (dict(s=1.0, theta_s=120.0, I_m=[10.0]), "I_m applies only"),
         (dict(s=1.0, theta_s=120.0, workers=0), "workers must be"),
         (dict(s=1.0, theta_s=120.0, on_failure="ignore"), "on_failure"),
+        (dict(s=1.0, theta_s=120.0, retry_failed="yes"), "retry_failed"),
         (dict(s=1.0, theta_s=120.0, resolution="medium"), "resolution must be"),
     ],
 )

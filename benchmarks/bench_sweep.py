@@ -7,6 +7,8 @@ user's would):
   * cached: the same call again (everything from the cache);
   * a new n (0.6) on the cached solutions: β only, no static solve;
   * cold with 2 worker processes (empty cache).
+"cores_busy_in_process" = CPU time / wall time of the sweeping process itself: above 1 when
+JAX's own threads already share the work (then extra worker processes gain less).
 Writes benchmarks/results/sweep.json (times, counts, the β curve, the machine).
 """
 
@@ -29,11 +31,13 @@ _RUN = """
 import json, sys, time
 import numpy as np, softridge
 softridge.enable_x64()
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 ds = softridge.sweep(np.geomspace(1e-2, 1e3, {count}), 120.0, n={ns}, resolution="{resolution}",
                      cache_dir=sys.argv[1], workers={workers}, progress=False)
 wall = time.perf_counter() - t0
-print(json.dumps({{"wall_s": wall, "attrs": {{k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items()}},
+cpu = time.process_time() - c0  # all threads of this process (workers excluded)
+print(json.dumps({{"wall_s": wall, "cores_busy_in_process": cpu / wall,
+                  "attrs": {{k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items()}},
                   "s": ds.s.values.tolist(), "beta": ds.beta.sel(theta_s=120.0).values.tolist(),
                   "beta_error": ds.beta_error.sel(theta_s=120.0).values.tolist()
 }}))
@@ -60,7 +64,8 @@ def main(resolution: str = "default", count: int = 25) -> dict:
     runs = {"cold_1_worker": cold, "cached": cached, "new_n_on_cached_solutions": new_n, "cold_2_workers": parallel}
     summary = {name: {"wall_s": r["wall_s"], "process_wall_s": r["process_wall_s"], "solved": r["attrs"]["solved"],
                       "from_cache": r["attrs"]["from_cache"], "warm_starts": r["attrs"]["warm_starts"],
-                      "workers": r["attrs"]["workers"]} for name, r in runs.items()}
+                      "workers": r["attrs"]["workers"], "cores_busy_in_process": r["cores_busy_in_process"]}
+               for name, r in runs.items()}
     result = {
         "resolution": resolution,
         "theta_s": 120.0,

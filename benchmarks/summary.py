@@ -190,8 +190,11 @@ def main() -> str:
                   "|---|---|---|---|---|---|"]
         lines += [f"| {name.replace('_', ' ')} | {x['wall_s']:.1f} | {x['solved']} | {x['from_cache']} | "
                   f"{x['warm_starts']} | {x['workers']} |" for name, x in r.items()]
+        busy = r["cold_1_worker"].get("cores_busy_in_process")
         lines += ["", f"2 workers: {sw['speedup_2_workers']:.2f}× the speed of one; "
-                  f"cache {sw['cache_size_MB']:.1f} MB.", ""]
+                  f"cache {sw['cache_size_MB']:.1f} MB."
+                  + (f" One sweeping process alone keeps {busy:.2f} cores busy (XLA's threads), which bounds "
+                     f"what a second process can add on {sw['machine']['cores']} cores." if busy else ""), ""]
     peer = _load("peer.json")
     if peer:
         lines += ["## A peer side by side: scikit-fem", "",

@@ -404,15 +404,26 @@ def _describe(ds) -> None:
 # execution
 
 
+def _scene_cost(task: SceneTask) -> float:
+    """Relative cost of a scene: a fixed part (JIT compilation, β) plus a part that grows
+    with its base mesh (measured at default: ~5 s at 150 base elements, ~7.5 s at 600)."""
+    from .resolution import scene_mesh
+
+    return 1.0 + scene_mesh(task.params, task.resolution).n_elements / 600.0
+
+
 def _segments(chains: list, parts: int) -> list:
-    """Split chains into ≥ ``parts`` contiguous segments (each starts cold)."""
+    """Split chains into ≥ ``parts`` contiguous segments of about equal estimated cost
+    (each segment's first scene starts cold, or from its neighbour in the cache)."""
     if len(chains) >= parts:
         return [list(c) for c in chains]
     per = math.ceil(parts / len(chains))
     out = []
     for c in chains:
         k = min(per, len(c))
-        bounds = np.linspace(0, len(c), k + 1).round().astype(int)
+        cost = np.cumsum([_scene_cost(task) for task, _ in c])
+        cuts = np.searchsorted(cost, cost[-1] * np.arange(1, k) / k)
+        bounds = [0, *sorted(set(int(x) + 1 for x in cuts)), len(c)]
         out += [c[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a]
     return out
 

@@ -8,6 +8,10 @@ class SolverError(RuntimeError):
     residual history, Newton iterations, the continuation load reached, a suggestion."""
 
     def __init__(self, message: str, diagnostics: dict | None = None):
+        self.message = message
         self.diagnostics = dict(diagnostics or {})
+        super().__init__(message)
+
+    def __str__(self) -> str:  # the suggestion as it stands (callers may refine it)
         hint = self.diagnostics.get("suggestion")
-        super().__init__(message + (f" Suggestion: {hint}" if hint else ""))
+        return self.message + (f" Suggestion: {hint}" if hint else "")

@@ -31,6 +31,8 @@ from .parameters import validate_parameters
 from .resolution import get_resolution, scene_mesh
 from .solution import RidgeSolution, tip_angle
 
+THIN_LAYER_S = 1e3  # above it a stalled continuation is told about the base-mesh limit
+
 
 def _require_x64() -> None:
     if not jax.config.jax_enable_x64:
@@ -134,6 +136,13 @@ def solve_ridge(
             )
     except SolverError as err:
         err.diagnostics.update(level=0, dofs=disc.n_dofs, parameters=params.to_dict())
+        if params.s >= THIN_LAYER_S:
+            # measured: the stall load of thin layers rises with the base mesh (s = 3162:
+            # γ/γ_s = 0.64 with 2 base elements per arm, 0.90 with 4): a discretisation limit
+            err.diagnostics["suggestion"] = (
+                "thin layers (s ≳ 1e3) are sheared strongly and the base mesh limits how far the "
+                "continuation gets: a custom Resolution with more base elements per arm (e.g. "
+                "Resolution('dense', 4, 2.0, 1.5, 16.0, 1)) reaches further at higher cost; for Gent a larger I_m")
         raise
     heights = [_ridge_height(disc, z)]
     dofs = [disc.n_dofs]

@@ -41,6 +41,22 @@ def test_non_convergence_raises_with_diagnostics():
     assert d["residual_history"] and "suggestion" in d
 
 
+def test_thin_layer_stall_suggests_a_denser_base_mesh(monkeypatch):
+    """A stalled continuation at s ≳ 1e3 says what was measured to help (more base elements),
+    and the error's text follows its diagnostics."""
+    import softridge.ridge as ridge
+
+    def stalled(*args, **kwargs):
+        raise SolverError("continuation in γ/γ_s stalled", {"suggestion": "generic"})
+
+    monkeypatch.setattr(ridge, "continuation", stalled)
+    with pytest.raises(SolverError, match="stalled.*Suggestion: thin layers") as info:
+        softridge.solve_ridge(2e3, 120.0, resolution="coarse")
+    assert "elements per arm" in info.value.diagnostics["suggestion"]
+    with pytest.raises(SolverError, match="Suggestion: generic"):
+        softridge.solve_ridge(10.0, 120.0, resolution="coarse")
+
+
 def test_solution_contents_and_save_load(solve, tmp_path):
     sol = solve(1.0, 120.0)
     assert sol.converged and sol.dofs > 0 and sol.newton_iterations > 0

@@ -59,7 +59,6 @@ class SceneTask:
     sampling: Sampling | None
     cache_root: str | None
     version: str
-    keep_solution: bool  # hand the solution on to the next scene of the chain
     retry_failed: bool = False  # recompute a scene whose failure is cached
 
     @property
@@ -133,8 +132,7 @@ def run_scene(task: SceneTask, start=None) -> SceneResult:
     if not static and not ns:
         if "failure" in stored:
             return SceneResult(stored, None, solved=False, from_cache=True, error=stored["failure"])
-        sol = cache.solution(task.key) if task.keep_solution else None
-        return SceneResult(stored, sol, solved=False, from_cache=True)
+        return SceneResult(stored, cache.solution(task.key), solved=False, from_cache=True)  # the next scene's start
     sol = cache.solution(task.key) if cache else None
     solved = sol is None
     p = task.params
@@ -156,7 +154,7 @@ def run_scene(task: SceneTask, start=None) -> SceneResult:
         return SceneResult(stored, None, solved=True, from_cache=False, error=message)
     if cache:
         cache.store(task.key, new, sol if solved else None)
-    keep = dataclasses.replace(sol, workspace={}) if task.keep_solution else None  # factorisations do not pickle
+    keep = dataclasses.replace(sol, workspace={})  # handed to the next scene; factorisations do not pickle
     return SceneResult(stored | new, keep, solved=solved, from_cache=False)
 
 
@@ -293,7 +291,7 @@ def sweep(
         for th in theta_vals:
             for im in im_vals:
                 chains.append([SceneTask(RidgeParameters(sv, th, model, im), res, static, ns,
-                                         smp if ns else None, str(cache.root) if cache else None, __version__, True,
+                                         smp if ns else None, str(cache.root) if cache else None, __version__,
                                          bool(retry_failed))
                                for sv in sorted(s_vals)])
     results, stats = _run(chains, cache, workers, client, progress, on_failure)

@@ -32,6 +32,7 @@ benchmarks/results/peer.json.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import statistics
@@ -307,7 +308,9 @@ def solve_softridge(resolution: str) -> dict:
 
     softridge.enable_x64()
     t0 = time.perf_counter()
-    sol = softridge.solve_ridge(S, THETA_S, resolution=resolution)
+    # the paper's W, the form the scikit-fem code assembles (same discrete problem)
+    res = dataclasses.replace(softridge.resolution.get_resolution(resolution), formulation="paper")
+    sol = softridge.solve_ridge(S, THETA_S, resolution=res)
     wall = time.perf_counter() - t0
     return {"dofs": sol.dofs, "ridge_height": sol.ridge_height, "newton_iterations": sol.newton_iterations,
             "continuation_loads": list(sol.continuation_loads), "level_dofs": list(sol.level_dofs),
@@ -413,8 +416,8 @@ def check_against_softridge(mesh, problem: PeerProblem) -> dict:
     x = random_state(problem, 3)
     z = x[sk_free]
     a, nf = disc.arrays, disc.n_full
-    r_sr = np.asarray(residual(jnp.asarray(z), a, NeoHookean(), S, LOAD, n_full=nf))
-    H_sr = disc.csr(np.asarray(hessian_values(jnp.asarray(z), a, NeoHookean(), S, n_full=nf)))
+    r_sr = np.asarray(residual(jnp.asarray(z), a, NeoHookean(isochoric=False), S, LOAD, n_full=nf))
+    H_sr = disc.csr(np.asarray(hessian_values(jnp.asarray(z), a, NeoHookean(isochoric=False), S, n_full=nf)))
     r_sk = problem.residual(x, LOAD)[perm]
     H_sk = problem.tangent(x)[perm][:, perm]
     return {"same_constraints": same_constraints,

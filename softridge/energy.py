@@ -17,7 +17,6 @@ import jax
 import jax.numpy as jnp
 
 from .assembly import MeshArrays
-from .material import strain_invariant
 
 
 def _full(z: jax.Array, a: MeshArrays, n_full: int) -> jax.Array:
@@ -88,9 +87,9 @@ def hessian_values(z, a: MeshArrays, material, s, n_full: int):
 
 @partial(jax.jit, static_argnames=("n_full",))
 def strain_margin(z, a: MeshArrays, material, n_full: int):
-    """Smallest admissibility margin over all quadrature points (Gent: 1 − I/I_m)."""
+    """Smallest admissibility margin over all quadrature points (Gent: 1 − I/I_m;
+    isochoric forms: det F)."""
     ue, _, _ = element_local(z, a, n_full)
     u = ue.reshape(ue.shape[0], 6, 2)
     F = jnp.eye(2) + jnp.einsum("eai,eqaj->eqij", u, a.grad_N)
-    I = jax.vmap(jax.vmap(strain_invariant))(F)
-    return jnp.min(material.strain_margin(I))
+    return jnp.min(jax.vmap(jax.vmap(material.strain_margin))(F))

@@ -41,15 +41,16 @@ class AdjointStats:
     refactorized: bool
 
 
-def _material(model: str, I_m):
-    return Gent(I_m=I_m) if model == "gent" else NeoHookean()
+def _material(model: str, I_m, formulation: str):
+    isochoric = formulation == "isochoric"
+    return Gent(I_m=I_m, isochoric=isochoric) if model == "gent" else NeoHookean(isochoric=isochoric)
 
 
 def adjoint_solve(solution: RidgeSolution, rhs: np.ndarray, rtol: float = 1e-12) -> tuple[np.ndarray, AdjointStats]:
     """λ with H λ = rhs at the solution (H symmetric, so the adjoint is the tangent system)."""
     disc, z, factor = workspace(solution)
     p = solution.parameters
-    material = _material(p.model, p.I_m)
+    material = _material(p.model, p.I_m, solution.formulation)
     a, nf = disc.arrays, disc.n_full
     zj = jnp.asarray(z)
     refactorized = factor is None
@@ -79,10 +80,10 @@ def adjoint_solve(solution: RidgeSolution, rhs: np.ndarray, rtol: float = 1e-12)
     return lam, AdjointStats(count[0], rel, refactorized)
 
 
-@functools.partial(jax.jit, static_argnames=("n_full", "model"))
-def _residual_parameter_grad(z, lam, a, s, load, I_m, n_full, model):
+@functools.partial(jax.jit, static_argnames=("n_full", "model", "formulation"))
+def _residual_parameter_grad(z, lam, a, s, load, I_m, n_full, model, formulation):
     def contracted(s, load, I_m):
-        return jnp.dot(lam, residual(z, a, _material(model, I_m), s, load, n_full=n_full))
+        return jnp.dot(lam, residual(z, a, _material(model, I_m, formulation), s, load, n_full=n_full))
 
     return jax.grad(contracted, argnums=(0, 1, 2))(s, load, I_m)
 
@@ -94,7 +95,7 @@ def parameter_vjp(solution: RidgeSolution, lam: np.ndarray) -> dict:
     a, nf = disc.arrays, disc.n_full
     I_m = 1.0 if p.I_m is None else p.I_m
     ds, dload, dI = _residual_parameter_grad(jnp.asarray(z), jnp.asarray(lam), a, p.s, p.gamma_ratio, I_m,
-                                             n_full=nf, model=p.model)
+                                             n_full=nf, model=p.model, formulation=solution.formulation)
     return {
         "s": float(ds),
         "theta_s": float(dload) * _dload_dtheta(p.theta_s),

@@ -14,6 +14,7 @@ import numbers
 
 import numpy as np
 
+from .material import FORMULATIONS
 from .mesh import Mesh, graded_mesh
 from .parameters import RidgeParameters, is_finite_real
 
@@ -27,6 +28,9 @@ class Resolution:
     width_factor: float  # W = width_factor · ℓ
     refinements: int  # red refinements after the base level (≥ 1: error estimate)
     tip_fraction: float = 1e-4  # smallest element at the tip / min(s, 1), final level
+    # the discrete strain measure (material.FORMULATIONS): "isochoric" keeps Taylor–Hood's
+    # weak incompressibility honest on strongly sheared thin layers; "paper" is W as printed
+    formulation: str = "isochoric"
 
     def __post_init__(self):
         if not isinstance(self.name, str):
@@ -42,6 +46,8 @@ class Resolution:
             v = getattr(self, name)
             if not (is_finite_real(v) and lo < v < hi):
                 raise ValueError(f"{name} must be a finite real number in ({lo:g}, {hi:g}), got {v!r}")
+        if self.formulation not in FORMULATIONS:
+            raise ValueError(f"formulation must be one of {FORMULATIONS}, got {self.formulation!r}")
 
 
 PRESETS = {

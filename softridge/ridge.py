@@ -45,7 +45,7 @@ def _require_x64() -> None:
 def newton_problem(disc: Discretization, material, s: float, load: float) -> NewtonProblem:
     """The NewtonProblem of one mesh, material, s and load (numpy in, numpy out)."""
     a, nf = disc.arrays, disc.n_full
-    checks_strain = material.name == "gent"
+    checks_strain = material.checks_admissibility
 
     def res(z):
         return np.asarray(residual(jnp.asarray(z), a, material, s, load, n_full=nf))
@@ -78,8 +78,9 @@ def _check_options(**options) -> None:
             raise TypeError(f"{name} must be a {classes[name].__name__}, got {type(value).__name__}")
 
 
-def _rest_state(disc: Discretization) -> np.ndarray:
-    return disc.reduce(np.zeros((disc.mesh.n_nodes, 2)), np.ones(disc.mesh.n_vertices))  # p = G: stress-free
+def _rest_state(disc: Discretization, material) -> np.ndarray:
+    """u = 0 with the multiplier that makes it stress-free (p = G for the paper's W)."""
+    return disc.reduce(np.zeros((disc.mesh.n_nodes, 2)), np.full(disc.mesh.n_vertices, material.rest_pressure))
 
 
 def solve_ridge(
@@ -111,7 +112,7 @@ def solve_ridge(
         raise TypeError(f"initial_guess must be a RidgeSolution or None, got {type(initial_guess).__name__}")
     _require_x64()
     t_start = time.perf_counter()
-    material = make_material(params.model, params.I_m)
+    material = make_material(params.model, params.I_m, res.formulation)
     load = params.gamma_ratio
     timings = {"mesh": 0.0}
 
@@ -119,7 +120,8 @@ def solve_ridge(
     disc = discretize(scene_mesh(params, res))
     timings["mesh"] += time.perf_counter() - t0
     warm = None
-    if initial_guess is not None and initial_guess.parameters.model == params.model:
+    if (initial_guess is not None and initial_guess.parameters.model == params.model
+            and initial_guess.formulation == res.formulation):  # the same p means the same thing
         warm = _warm_start(disc, material, params, initial_guess, newton_options)
     timings["warm_start"] = warm is not None
     try:
@@ -129,7 +131,7 @@ def solve_ridge(
             z, factor, stats, rec = continuation(
             lambda lam: newton_problem(disc, material, params.s, lam),
                 _tangent_rhs(disc, params.s),
-                _rest_state(disc),
+                _rest_state(disc, material),
                 load,
                 newton_options,
                 continuation_options,
@@ -137,11 +139,15 @@ def solve_ridge(
     except SolverError as err:
         err.diagnostics.update(level=0, dofs=disc.n_dofs, parameters=params.to_dict())
         if params.s >= THIN_LAYER_S:
-            # measured: the stall load of thin layers rises with the base mesh (s = 3162:
-            # γ/γ_s = 0.64 with 2 base elements per arm, 0.90 with 4): a discretisation limit
+            # measured: with the paper's W the stall load of thin layers falls with s
+            # (0.64 at s = 3162 on the coarse mesh) while the isochoric form reaches
+            # full load up to s = 1e4; a denser base mesh pushes either form further
             err.diagnostics["suggestion"] = (
-                "thin layers (s ≳ 1e3) are sheared strongly and the base mesh limits how far the "
-                "continuation gets: a custom Resolution with more base elements per arm (e.g. "
+                "thin layers (s ≳ 1e3) are sheared strongly; "
+                + ("the isochoric formulation (Resolution(..., formulation='isochoric'), the presets' "
+                   "default) keeps the weak incompressibility honest there and reaches full load; "
+                   if res.formulation == "paper" else "")
+                + "a custom Resolution with more base elements per arm (e.g. "
                 "Resolution('dense', 4, 2.0, 1.5, 16.0, 1)) reaches further at higher cost; for Gent a larger I_m")
         raise
     heights = [_ridge_height(disc, z)]
@@ -196,16 +202,17 @@ def solve_ridge(
         timings=timings | {"factorizations": stats.factorizations, "krylov_iterations": stats.krylov_iterations},
         continuation_loads=tuple(rec.loads),
         previous_displacement=previous,
+        formulation=res.formulation,
         workspace={"discretization": disc, "factorization": factor, "state": z},
     )
 
 
-def _interpolated_state(disc: Discretization, guess: RidgeSolution) -> np.ndarray:
+def _interpolated_state(disc: Discretization, guess: RidgeSolution, material) -> np.ndarray:
     """The guess's fields at this mesh's nodes; beyond its domain (a narrower scene)
-    the layer is at rest (u = 0, p = G), as at the guess's clamped wall."""
+    the layer is at rest (u = 0, stress-free p), as at the guess's clamped wall."""
     nodes, verts = disc.mesh.nodes, disc.mesh.vertices
     u = np.zeros_like(nodes)
-    p = np.ones(len(verts))
+    p = np.full(len(verts), material.rest_pressure)
     inside = nodes[:, 0] <= guess.mesh.width
     u[inside] = guess.displacement_at(nodes[inside])
     inside = verts[:, 0] <= guess.mesh.width
@@ -216,7 +223,7 @@ def _interpolated_state(disc: Discretization, guess: RidgeSolution) -> np.ndarra
 def _warm_start(disc, material, params, guess: RidgeSolution, newton_options):
     """(z, factorization, stats, record) from Newton at full load started at the
     interpolated guess, or None when Newton does not converge from there."""
-    z0 = _interpolated_state(disc, guess)
+    z0 = _interpolated_state(disc, guess, material)
     problem = newton_problem(disc, material, params.s, params.gamma_ratio)
     if not problem.admissible(z0):
         return None
@@ -275,7 +282,8 @@ def resolve_ridge(
         def mix(a, b):
             return (a + t * (b - a))
         I = None if params.I_m is None else mix(old.I_m, params.I_m)
-        return mix(old.s, params.s), mix(old.gamma_ratio, params.gamma_ratio), make_material(params.model, I)
+        return (mix(old.s, params.s), mix(old.gamma_ratio, params.gamma_ratio),
+                make_material(params.model, I, solution.formulation))
 
     stats, t_done, step, halvings = None, 0.0, 1.0, 0
     while t_done < 1.0:

@@ -45,6 +45,9 @@ class RidgeSolution:
     # the next-coarser level's displacement, interpolated exactly onto ``mesh``: any
     # derived quantity (β) evaluated on both gives its own discretisation error estimate
     previous_displacement: np.ndarray | None = None
+    # the discrete strain measure the solve used (material.FORMULATIONS); it fixes
+    # what ``pressure`` means: the paper's multiplier, or that of the isochoric W
+    formulation: str = "isochoric"
     # solver state kept for warm re-solves and adjoint solves on this mesh (the
     # discretisation and the last factorised Hessian); never saved, rebuilt on demand
     workspace: dict = dataclasses.field(default_factory=dict, repr=False, compare=False)
@@ -103,6 +106,7 @@ class RidgeSolution:
             "model": self.parameters.model,
             "I_m": self.parameters.I_m,
             "resolution": self.resolution,
+            "formulation": self.formulation,
             "ridge_height": self.ridge_height,
             "tip_angle_deg": self.tip_angle,
             "error_estimate": self.error_estimate,
@@ -172,6 +176,8 @@ class RidgeSolution:
                 timings=meta["timings_s"],
                 continuation_loads=tuple(meta["continuation_loads"]),
                 previous_displacement=f["previous_displacement"] if "previous_displacement" in f else None,
+                # files written before the isochoric form existed hold the paper's
+                formulation=meta.get("formulation", "paper"),
             )
 
 

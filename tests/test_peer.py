@@ -48,7 +48,7 @@ def test_same_ridge_height_at_small_load(small):
     assert ok
     disc = discretize(mesh)
     rest = disc.reduce(np.zeros((mesh.n_nodes, 2)), np.ones(mesh.n_vertices))  # p = G
-    z, st, _ = newton(newton_problem(disc, NeoHookean(), bench_peer.S, load), rest)
+    z, st, _ = newton(newton_problem(disc, NeoHookean(isochoric=False), bench_peer.S, load), rest)
     assert st.converged
     h_sr = z[int(disc.arrays.tip_uy)]
     assert abs(x[problem.tip_uy] - h_sr) <= 1e-10 * abs(h_sr)

@@ -23,8 +23,9 @@
 # * thin layers (s ≫ 1): h_r/H ~ (γ/γ_s) s^{1/4}, eq. (lin_ridgeheight) (triangle):
 #   large deformation keeps linear theory's exponent although strains h_r/H diverge.
 #
-# Neo-Hookean solves at s ≳ 2e3 do not converge: the sweep records them (NaN) and the
-# plot skips them; the full mode still asks for s = 10^3.5 to show where.
+# The full mode reaches s = 1e4 (the isochoric formulation keeps the strongly sheared
+# thin layer's incompressibility honest, see `softridge.material`); a scene that does not
+# converge would be recorded by the sweep (NaN) and skipped by the plot.
 
 # %%
 from __future__ import annotations

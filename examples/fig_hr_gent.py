@@ -23,8 +23,7 @@
 #   eq. (lin_ridgeheight) (triangle) breaks down; the smaller I_m, the lower the ridge.
 # * **(b)** the surface profiles at γ_s/GH = 3.16 × 10².
 #
-# Solves that do not converge (Neo-Hookean at s ≳ 2e3, Gent at s ≳ 5e3) are recorded
-# by the sweep and skipped.
+# Solves that do not converge are recorded by the sweep and skipped.
 
 # %%
 from __future__ import annotations

@@ -22,8 +22,8 @@
 # * **(b)** in units of the ridge height h_r, horizontally and vertically: the thin-layer
 #   profiles collapse on one shape — h_r, not H, is the length scale there.
 #
-# Neo-Hookean solves at s ≳ 2e3 do not converge (the symmetric ridge becomes unstable);
-# such scenes are recorded as failures by the sweep and left out.
+# The full mode reaches s = 1e4; a scene that does not converge would be recorded as a
+# failure by the sweep and left out.
 
 # %%
 from __future__ import annotations
@@ -66,7 +66,7 @@ def collapse(ds, pair, reach: float = 2.0) -> float:
 def main(out: str | Path = "out/profiles", quick: bool = QUICK_DEFAULT, cache_dir: str | Path | None = None,
          s: tuple[float, ...] | None = None, theta_s: float = 120.0, workers: int | None = None) -> dict:
     softridge.enable_x64()
-    s = s or (figures.S_QUICK if quick else figures.S_FULL)
+    s = s or (figures.S_QUICK if quick else figures.S_FULL + figures.S_THIN)
     ds = softridge.sweep(s=s, theta_s=[theta_s], outputs=("ridge_height", "profile"), on_failure="record",
                          **figures.sweep_options(quick, out, cache_dir, workers))
     ok = [i for i in range(ds.sizes["s"]) if ds["converged"].isel(s=i, theta_s=0) == 1]

@@ -55,7 +55,7 @@ QUICK_ENV = "SOFTRIDGE_QUICK"
 # Parameter grids shared by the figures, so that one cache serves them all: every
 # Neo-Hookean curve over s samples (a subset of) the same s values, hence the same solves.
 S_FULL = tuple(float(10.0**k) for k in np.arange(-2.0, 3.01, 0.5))  # 1e-2 … 1e3, half decades
-S_THIN = (float(10.0**3.5),)  # beyond the Neo-Hookean solver limit s ≈ 2e3: a recorded failure
+S_THIN = (float(10.0**3.5), 1e4)  # thin layers up to the s = 1e4 (isochoric formulation)
 S_QUICK = (0.01, 1.0, 100.0, 1000.0)
 THETAS = (179.4, 120.0, 82.8)  # γ/γ_s = 0.0105, 1, 1.5: the panels of Fig. beta_lec_n
 THETAS_QUICK = (179.4, 120.0)

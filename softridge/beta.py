@@ -16,11 +16,13 @@ from . import linear
 from .dissipation import (
     SAMPLINGS,
     beta_from_displacement,
-    beta_parts_of_fields,
+    beta_parts_on_meshes,
     get_sampling,
     line_sampling,
+    resample,
     validate_n,
 )
+from .mesh import coarsen
 from .parameters import validate_parameters
 from .ridge import solve_ridge
 from .solution import RidgeSolution
@@ -30,8 +32,8 @@ from .solution import RidgeSolution
 class BetaResult:
     """β for each n, with the linear theory at the same s, n, γ/γ_s.
 
-    ``error_estimate`` = the sum of ``error_parts``: "mesh" |β_L − β_{L−1}| (static
-    solution one level coarser, same sampling), "sampling" |β − β(half the lines and
+    ``error_estimate`` = the sum of ``error_parts``: "mesh" |β_L − β_{L−1}| (the static
+    solution one level coarser, on its own mesh, same lines and points), "sampling" |β − β(half the lines and
     points)| and "tip" (uncertainty of the extrapolation of the tip law, see
     `dissipation._tip_extrapolation`).
     """
@@ -107,13 +109,19 @@ def beta(s, theta_s, n, model="neo-hookean", I_m=None, *, solution: RidgeSolutio
     ls_coarse = line_sampling(solution, coarse)
     g = solution.parameters.gamma_ratio
     s = solution.s
-    # the solution and its next-coarser level on the same lines share the pair weights
-    fields = [solution.displacement] + ([solution.previous_displacement]
-                                        if solution.previous_displacement is not None else [])
-    fields = np.stack(fields)
+    # the solution and its next-coarser level (its own field on its own mesh, read back
+    # from the refinement) on the same lines: their difference is the mesh error alone,
+    # and the pair weights of the convolution are shared
+    fields, samplings = [solution.displacement], [ls]
+    if solution.previous_displacement is not None and solution.mesh.level >= 1:
+        coarse_mesh = solution.workspace.get("coarse_mesh")
+        if coarse_mesh is None:  # kept: its recovery is then built once per solution
+            coarse_mesh = solution.workspace["coarse_mesh"] = coarsen(solution.mesh)
+        fields.append(solution.previous_displacement[: coarse_mesh.n_nodes])
+        samplings.append(resample(ls, coarse_mesh))
     values, errors, parts = [], [], []
     for nv in ns:
-        bs, tips = (np.asarray(x) for x in beta_parts_of_fields(fields, ls, s, g, nv)[:2])
+        bs, tips = (np.asarray(x) for x in beta_parts_on_meshes(tuple(fields), tuple(samplings), s, g, nv)[:2])
         b, tip_error = float(bs[0]), float(tips[0])
         if not np.isfinite(b):
             raise FloatingPointError(f"β is not finite for n = {nv}; the static solution may be unconverged")

@@ -29,6 +29,7 @@ import dataclasses
 import functools
 import math
 import numbers
+import weakref
 
 import jax
 import jax.numpy as jnp
@@ -65,10 +66,13 @@ class Sampling:
             raise ValueError(f"first_depth must be > 0, got {self.first_depth}")
 
 
+# Measured at (82.8°, s = 100, default mesh) against (12, 480): (4, 160) was off by 5e-3,
+# (6, 240) by 1.4e-3, (8, 240) by < 1e-4 — the lines (Simpson in ln depth, across element
+# rows where the recovered metric has kinks) converge slowly for thin layers.
 SAMPLINGS = {
     "coarse": Sampling(2, 100),
-    "default": Sampling(4, 160),
-    "fine": Sampling(6, 240),
+    "default": Sampling(8, 240),
+    "fine": Sampling(12, 360),
 }
 TIP_STARTS = 4  # β with the tip law from the first line, and from 1, 2, 3 octaves deeper
 
@@ -126,46 +130,97 @@ class LineSampling:
     tip_lines: np.ndarray  # (TIP_STARTS,) index of the first line of each Y rule
 
 
-@functools.partial(jax.tree_util.register_dataclass, data_fields=["elements", "node_grads", "weights"],
+@functools.partial(jax.tree_util.register_dataclass, data_fields=["source", "target", "weights"],
                    meta_fields=["n_nodes"])
 @dataclasses.dataclass(frozen=True, eq=False)
 class Recovery:
-    """Nodal recovery of F: the P2 gradient is discontinuous across element edges, so
-    𝒢′ of the raw field carries spurious jumps; averaging F at every P2 node over the
-    elements that share it (area-weighted) and interpolating with P2 gives a continuous
-    F — a fixed linear map of the nodal displacements."""
+    """Continuous F at the P2 nodes by superconvergent patch recovery (Zienkiewicz–Zhu).
 
-    elements: np.ndarray  # (ne, 6)
-    node_grads: np.ndarray  # (ne, 6, 6, 2): ∂N_b/∂X at local node a of element e
-    weights: np.ndarray  # (ne·6,) area weight / Σ over the node's elements
+    The P2 gradient is discontinuous across element edges, so 𝒢′ of the raw field carries
+    spurious jumps. Around every vertex, a quadratic is fitted by least squares to F at
+    the quadrature points of the elements sharing it; a vertex takes its own fit, a
+    mid-edge node the mean of its two end vertices' fits. The result reproduces F of any
+    quadratic displacement exactly and is a fixed linear map of the nodal displacements:
+    F(node) = I + Σ_k u[source_k] ⊗ weights_k over the entries k with target_k = node.
+    Measured against area-weighted nodal averaging (the earlier scheme): at (120°, s = 1)
+    β on the default mesh moved from 1.0–2.5e-3 to 3–6e-4 of the converged value.
+    """
+
+    source: np.ndarray  # (K,) node whose displacement contributes
+    target: np.ndarray  # (K,) node whose F receives it
+    weights: np.ndarray  # (K, 2) ∂F_target/∂u_source: F_ij += u_i[source] · weights_j
     n_nodes: int
 
     def nodal_F(self, u):
-        g = jnp.einsum("ebi,eabj->eaij", u[self.elements], self.node_grads)  # (ne, 6, 2, 2)
-        g = g.reshape(-1, 2, 2) * self.weights[:, None, None]
-        return jnp.eye(2) + jax.ops.segment_sum(g, self.elements.reshape(-1), num_segments=self.n_nodes)
+        contribution = u[self.source][:, :, None] * self.weights[:, None, :]
+        return jnp.eye(2) + jax.ops.segment_sum(contribution, self.target, num_segments=self.n_nodes)
+
+
+def _patch_basis(z: np.ndarray, degree: int) -> np.ndarray:
+    a, b = z[..., 0], z[..., 1]
+    cols = [np.ones_like(a), a, b] + ([a * a, a * b, b * b] if degree == 2 else [])
+    return np.stack(cols, axis=-1)
+
+
+_RECOVERIES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
 def recovery(mesh) -> Recovery:
-    from .element import p2_gradients
+    """The patch recovery of ``mesh``, built once per mesh (meshes are immutable)."""
+    if mesh not in _RECOVERIES:
+        _RECOVERIES[mesh] = _build_recovery(mesh)
+    return _RECOVERIES[mesh]
 
-    ref_nodes = np.array([[0, 0], [1, 0], [0, 1], [0.5, 0], [0.5, 0.5], [0, 0.5]], float)
-    dN = p2_gradients(ref_nodes)  # (6 nodes, 6 functions, 2)
-    v = mesh.nodes[mesh.elements[:, :3]]
+
+def _build_recovery(mesh) -> Recovery:
+    from .element import TRI_POINTS, p2_gradients
+
+    el, nodes, nv = mesh.elements, mesh.nodes, mesh.n_vertices
+    nq = TRI_POINTS.shape[0]
+    v = nodes[el[:, :3]]
     J = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]], axis=-1)  # (ne, 2, 2)
-    grads = np.einsum("abk,ekd->eabd", dN, np.linalg.inv(J))
-    area = 0.5 * np.abs(np.linalg.det(J))
-    w = np.repeat(area, 6)
-    total = np.bincount(mesh.elements.reshape(-1), weights=w, minlength=mesh.n_nodes)
-    return Recovery(jnp.asarray(mesh.elements), jnp.asarray(grads), jnp.asarray(w / total[mesh.elements.reshape(-1)]),
-                    mesh.n_nodes)
+    grads = np.einsum("qak,ekd->eqad", p2_gradients(TRI_POINTS), np.linalg.inv(J))  # (ne, nq, 6, 2)
+    points = v[:, 0][:, None, :] + np.einsum("qk,edk->eqd", TRI_POINTS, J)  # (ne, nq, 2)
+    # the patch of every vertex: the elements that share it, grouped by patch size
+    vertex_of = el[:, :3].ravel()
+    by_vertex = np.repeat(np.arange(el.shape[0]), 3)[np.argsort(vertex_of, kind="stable")]
+    counts = np.bincount(vertex_of, minlength=nv)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    # where each fit is evaluated: its vertex (weight 1) and the mid-edge nodes next to it (½ each)
+    local = np.array([(0, 1, 3), (1, 2, 4), (2, 0, 5)])
+    mids, first = np.unique(el[:, local[:, 2]].ravel(), return_index=True)
+    ends = np.stack([el[:, local[:, 0]].ravel(), el[:, local[:, 1]].ravel()], axis=1)[first]
+    at_vertex = np.concatenate([np.arange(nv), ends[:, 0], ends[:, 1]])
+    at_node = np.concatenate([np.arange(nv), mids, mids])
+    share = np.concatenate([np.ones(nv), np.full(2 * mids.size, 0.5)])
+    source, target, weights = [], [], []
+    for k in np.unique(counts[counts > 0]):
+        vid = np.flatnonzero(counts == k)
+        patch = by_vertex[starts[vid][:, None] + np.arange(k)[None, :]]  # (N, k)
+        offset = points[patch].reshape(vid.size, k * nq, 2) - nodes[vid][:, None, :]
+        size = np.abs(offset).max(axis=(1, 2))  # scale the local coordinates: conditioning
+        degree = 2 if k >= 2 else 1  # one element: its own linear F
+        fit = np.linalg.pinv(_patch_basis(offset / size[:, None, None], degree))  # (N, nb, k·nq)
+        slot = np.full(nv, -1)
+        slot[vid] = np.arange(vid.size)
+        rows = np.flatnonzero(slot[at_vertex] >= 0)
+        i = slot[at_vertex[rows]]
+        z = (nodes[at_node[rows]] - nodes[vid[i]]) / size[i, None]
+        w = np.einsum("rb,rbm->rm", _patch_basis(z, degree), fit[i]) * share[rows, None]
+        g = np.einsum("rjq,rjqad->rjad", w.reshape(rows.size, k, nq), grads[patch[i]])  # (R, k, 6, 2)
+        source.append(el[patch[i]].reshape(-1))
+        target.append(np.repeat(at_node[rows], k * 6))
+        weights.append(g.reshape(-1, 2))
+    return Recovery(jnp.asarray(np.concatenate(source)), jnp.asarray(np.concatenate(target)),
+                    jnp.asarray(np.concatenate(weights)), mesh.n_nodes)
 
 
-def line_sampling(solution: RidgeSolution, sampling="default", depths=None) -> LineSampling:
-    """Sample lines for ``solution``; ``depths`` overrides the line depths (then the Y
-    weights are meaningless and only fields, not β, should be taken)."""
+def line_sampling(solution, sampling="default", depths=None) -> LineSampling:
+    """Sample lines for ``solution`` (a RidgeSolution, or the Mesh its fields live on);
+    ``depths`` overrides the line depths (then the Y weights are meaningless and only
+    fields, not β, should be taken)."""
     smp = get_sampling(sampling)
-    mesh = solution.mesh
+    mesh = getattr(solution, "mesh", solution)
     W = mesh.width
     tip = mesh.min_tip_element_size()
     m = smp.lines_per_octave
@@ -189,13 +244,29 @@ def line_sampling(solution: RidgeSolution, sampling="default", depths=None) -> L
     x0 = depths / 8.0
     j = np.arange(smp.points)[None, :] / (smp.points - 1)
     X = np.concatenate([np.zeros((depths.size, 1)), x0[:, None] * (W / x0[:, None]) ** j], axis=1)
+    nodes, values = _sample_elements(mesh, depths, X)
+    return LineSampling(depths, y_weights, X, nodes, values, recovery(mesh), d0, np.arange(TIP_STARTS) * m)
+
+
+def _sample_elements(mesh, depths, X):
+    """(P2 nodes of the element holding each sample, shape functions there)."""
+    W = mesh.width
     # keep samples strictly inside the domain (point location on its boundary is ambiguous)
     Xc = np.clip(X, 1e-14 * W, W * (1.0 - 1e-12))
     Yc = np.clip(1.0 - depths, 1e-12, 1.0 - 1e-15)
     pts = np.stack([Xc.ravel(), np.repeat(Yc, X.shape[1])], axis=1)
     tri, local = _locate(mesh, pts)
-    return LineSampling(depths, y_weights, X, mesh.elements[tri], p2_values(local), recovery(mesh), d0,
-                        np.arange(TIP_STARTS) * m)
+    return mesh.elements[tri], p2_values(local)
+
+
+def resample(ls: LineSampling, mesh) -> LineSampling:
+    """The same lines and points on another mesh of the same domain (e.g. the previous
+    refinement level): β of two meshes' fields on one quadrature isolates their
+    discretisation difference from the sampling error."""
+    if not math.isclose(mesh.width, float(ls.X[0, -1]), rel_tol=1e-12):
+        raise ValueError(f"resample needs a mesh of the same width ({ls.X[0, -1]:g}), got {mesh.width:g}")
+    nodes, values = _sample_elements(mesh, ls.depths, ls.X)
+    return dataclasses.replace(ls, nodes=nodes, values=values, recovery=recovery(mesh))
 
 
 def metric_on_lines(u, ls: LineSampling):
@@ -319,6 +390,18 @@ def beta_parts(u, ls: LineSampling, s, gamma_ratio, n):
     """(β, uncertainty of its tip extrapolation, β with the tip law from 0…3 octaves
     below the first line, the line integrals) of one displacement field."""
     return tuple(x[0] for x in beta_parts_of_fields(jnp.asarray(u)[None], ls, s, gamma_ratio, n))
+
+
+@jax.jit
+def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, n):
+    """`beta_parts` of several displacement fields, each with the LineSampling of the same
+    lines on its own mesh (`resample`): one set of pair weights serves all of them."""
+    metrics = [metric_on_lines(u, ls) for u, ls in zip(fields, samplings, strict=True)]
+    C = jnp.stack([m[1] for m in metrics])
+    Cinv = jnp.stack([m[2] for m in metrics])
+    first = samplings[0]
+    return _beta_from_metric(metrics[0][0], C, Cinv, jnp.asarray(first.depths), jnp.asarray(first.y_weights),
+                             jnp.asarray(first.tip_lines), s, gamma_ratio, n)
 
 
 @jax.jit

@@ -216,3 +216,19 @@ def prolongate(coarse: Mesh, fine: Mesh, u: np.ndarray, p: np.ndarray) -> tuple[
     vids = fine.elements.reshape(coarse.n_elements, 4, 6)[:, :, :3].reshape(coarse.n_elements, 12)
     fine_p[vids.ravel()] = p_f.reshape(coarse.n_elements, 4, 6)[:, :, :3].reshape(-1)
     return fine_u, fine_p
+
+
+def coarsen(fine: Mesh) -> Mesh:
+    """The mesh that ``refine`` turned into ``fine`` (level ≥ 1): child k of parent e is
+    fine element 4e + k, and the parent's P2 nodes are the children's vertices, so the
+    parent mesh is read back exactly — with the same node numbering (its nodes are the
+    first ``fine.n_vertices`` nodes of ``fine``)."""
+    if fine.level < 1:
+        raise ValueError(f"coarsen needs a refined mesh (level ≥ 1), got level {fine.level}")
+    kids = fine.elements[:, :3].reshape(-1, 4, 3)
+    # _CHILDREN: child 0 = (v0, m01, m20), child 1 = (m01, v1, m12), child 2 = (m20, m12, v2)
+    elements = np.stack([kids[:, 0, 0], kids[:, 1, 1], kids[:, 2, 2],
+                         kids[:, 0, 1], kids[:, 1, 2], kids[:, 0, 2]], axis=1)
+    nodes = fine.nodes[: fine.n_vertices]
+    n_vertices = int(elements[:, :3].max()) + 1
+    return Mesh(nodes, elements, n_vertices, _surface_edges(nodes, elements), fine.width, fine.level - 1)

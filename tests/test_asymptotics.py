@@ -229,11 +229,13 @@ def test_tip_extrapolation_recovers_a_power_law_limit():
 
 
 def test_compare_tip_on_a_solved_ridge(solve):
-    """Numerical ε near the tip follows eq. (epsilonasymptotic): the ratio is O(1) and the
-    radial exponent is −(1 + n) (coarse mesh: loose bounds; the note has the fine numbers)."""
-    sol = solve(1.0, 120.0, resolution="coarse")
-    c = asymptotics.compare_tip(sol, 0.25, sampling="coarse")
-    assert 0.8 < np.median(c.ratio) < 1.1
+    """Numerical ε near the tip follows eq. (epsilonasymptotic) over R = 1e-3 … 1e-2 γ_s/G:
+    the ratio is O(1) and approaches 1 towards the tip (the ridge nears the fold map), the
+    radial exponent is −(1 + n) (default mesh: loose bounds; the note has the deep-tip numbers)."""
+    sol = solve(1.0, 120.0, resolution="default")
+    c = asymptotics.compare_tip(sol, 0.25)
+    assert np.all((c.ratio > 0.7) & (c.ratio < 1.05))
+    assert c.ratio[:3].mean() > c.ratio[-3:].mean() + 0.05  # closer to the law nearer the tip
     assert abs(c.exponent - c.expected_exponent) < 0.1
     with pytest.raises(ValueError, match="Phi"):
         asymptotics.compare_tip(sol, 0.25, Phi=0.5)

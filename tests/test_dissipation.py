@@ -94,3 +94,47 @@ def test_cli_linear_json(capsys):
 def test_cli_beta_bad_n_exit_code(capsys):
     assert main(["beta", "--s", "1", "--theta", "120", "--n", "1.5"]) == 2
     assert "n must lie" in capsys.readouterr().err
+
+
+def _smooth_field(X, Y):
+    u = np.stack([0.1 * np.sin(2 * X) * Y**2 + 0.05 * np.cos(X * Y),
+                  0.2 * np.cos(Y) * np.sin(X) + 0.03 * np.exp(Y) * X], 1)
+    F = np.stack([np.stack([1 + 0.2 * np.cos(2 * X) * Y**2 - 0.05 * Y * np.sin(X * Y),
+                            0.2 * np.sin(2 * X) * Y - 0.05 * X * np.sin(X * Y)], -1),
+                  np.stack([0.2 * np.cos(Y) * np.cos(X) + 0.03 * np.exp(Y),
+                            1 - 0.2 * np.sin(Y) * np.sin(X) + 0.03 * np.exp(Y) * X], -1)], -2)
+    return u, F
+
+
+def test_patch_recovery_is_exact_for_quadratics_and_second_order():
+    """The recovered F reproduces any quadratic displacement exactly, and converges at
+    second order (np.polyfit of log max error against log h) for a smooth field."""
+    import jax.numpy as jnp
+
+    from softridge.dissipation import recovery
+    from softridge.mesh import graded_mesh, refine
+
+    m = graded_mesh(0.05, 2.0, 2, np.array([0.5, 1.0, 1.0]))
+    X, Y = m.nodes.T
+    u = np.stack([0.3 * X**2 + 0.1 * X * Y - 0.2 * Y, 0.2 * Y**2 - 0.1 * X * Y + 0.4 * X], 1)
+    F = np.stack([np.stack([1 + 0.6 * X + 0.1 * Y, 0.1 * X - 0.2], -1),
+                  np.stack([-0.1 * Y + 0.4, 1 + 0.4 * Y - 0.1 * X], -1)], -2)
+    assert np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(u))) - F).max() < 1e-11
+    h, err = [], []
+    for _ in range(4):
+        m = refine(m)
+        u, F = _smooth_field(*m.nodes.T)
+        h.append(m.element_sizes().max())
+        err.append(np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(u))) - F).max())
+    assert np.polyfit(np.log(h), np.log(err), 1)[0] > 1.9
+
+
+def test_mesh_error_part_compares_the_previous_level_on_its_own_mesh(solve):
+    """error_parts["mesh"] = |β_L − β_{L−1}| with the coarser level's own field and mesh on
+    the same lines; it is of the size of β's actual change with one more refinement."""
+    coarse, default = solve(1.0, 120.0, resolution="coarse"), solve(1.0, 120.0, resolution="default")
+    b_c = beta(1.0, 120.0, 0.5, solution=coarse, sampling="coarse")
+    b_d = beta(1.0, 120.0, 0.5, solution=default, sampling="coarse")
+    change = abs(b_d.beta[0] - b_c.beta[0])  # one refinement more (same tip element size)
+    assert 0.0 < b_d.error_parts[0]["mesh"] < change  # the finer level changes less
+    assert b_d.error_estimate[0] > abs(b_d.beta[0] - b_c.beta[0]) / 10

@@ -75,3 +75,17 @@ def test_mesh_follows_the_scene():
     assert m_thin.width == pytest.approx(res.width_factor * ridge_width(thin), rel=0.3)
     # a thick layer needs deeper tip grading (γ_s/G ≪ H)
     assert m_thick.min_tip_element_size() < 1e-2 * m_thin.min_tip_element_size()
+
+
+def test_coarsen_inverts_refine():
+    from softridge.mesh import coarsen
+
+    base = graded_mesh(1e-3, 2.0, 2, np.array([0.5, 1.0]))
+    twice = refine(refine(base))
+    back = coarsen(coarsen(twice))
+    assert back.level == 0 and back.n_vertices == base.n_vertices
+    np.testing.assert_array_equal(back.elements, base.elements)
+    np.testing.assert_array_equal(back.nodes, base.nodes)
+    np.testing.assert_array_equal(back.surface_edges, base.surface_edges)
+    with pytest.raises(ValueError, match="level"):
+        coarsen(base)

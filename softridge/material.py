@@ -39,16 +39,28 @@ def _static():
     return dataclasses.field(default=True, metadata={"static": True})
 
 
+class _Formulation:
+    """What both laws share through their ``isochoric`` flag."""
+
+    isochoric: bool
+
+    def invariant(self, F: jax.Array) -> jax.Array:
+        """The strain measure the law sees: Ī (isochoric) or I (paper)."""
+        return isochoric_invariant(F) if self.isochoric else strain_invariant(F)
+
+    @property
+    def rest_pressure(self) -> float:
+        """The multiplier that makes the undeformed state stress-free (units of G)."""
+        return 0.0 if self.isochoric else 1.0
+
+
 @jax.tree_util.register_dataclass
 @dataclasses.dataclass(frozen=True)
-class NeoHookean:
+class NeoHookean(_Formulation):
     """Incompressible Neo-Hookean solid, eq. (W_Neo_Hookean)."""
 
     isochoric: bool = _static()
     name = "neo-hookean"
-
-    def invariant(self, F: jax.Array) -> jax.Array:
-        return isochoric_invariant(F) if self.isochoric else strain_invariant(F)
 
     def energy_density(self, F: jax.Array, p: jax.Array) -> jax.Array:
         J = jnp.linalg.det(F)
@@ -62,26 +74,18 @@ class NeoHookean:
         return jnp.linalg.det(F) if self.isochoric else jnp.ones(F.shape[:-2])
 
     @property
-    def rest_pressure(self) -> float:
-        """The multiplier that makes the undeformed state stress-free (units of G)."""
-        return 0.0 if self.isochoric else 1.0
-
-    @property
     def checks_admissibility(self) -> bool:
         return self.isochoric
 
 
 @jax.tree_util.register_dataclass
 @dataclasses.dataclass(frozen=True)
-class Gent:
+class Gent(_Formulation):
     """Incompressible Gent solid, eq. (W_Gent); I_m bounds the invariant."""
 
     I_m: jax.Array | float
     isochoric: bool = _static()
     name = "gent"
-
-    def invariant(self, F: jax.Array) -> jax.Array:
-        return isochoric_invariant(F) if self.isochoric else strain_invariant(F)
 
     def energy_density(self, F: jax.Array, p: jax.Array) -> jax.Array:
         J = jnp.linalg.det(F)
@@ -98,10 +102,6 @@ class Gent:
         """1 − I/I_m (and det F for the isochoric form): must stay positive."""
         margin = 1.0 - self.invariant(F) / self.I_m
         return jnp.minimum(margin, jnp.linalg.det(F)) if self.isochoric else margin
-
-    @property
-    def rest_pressure(self) -> float:
-        return 0.0 if self.isochoric else 1.0
 
     checks_admissibility = True
 

@@ -1,7 +1,9 @@
 """Stability map: every scene of a grid either converges and passes its checks, or refuses
 with a specific error — never a silent wrong number.
 
-Run: `.venv/bin/python benchmarks/bench_stability.py [resolution]` (default "coarse").
+Run: `.venv/bin/python benchmarks/bench_stability.py [resolution] [--refused]` (default
+"coarse"); ``--refused`` reruns only the scenes the last results file did not converge
+(after a solver change) and keeps the other rows, marked with the version that ran them.
 Grid: θ_S ∈ {179.9 … 63}°, s ∈ {1e-3 … 1e4} Neo-Hookean, and Gent I_m ∈ {1, 3, 10, 100} on
 s ∈ {10, 1e3, 1e4} at 120°; β for n ∈ {0.01, 0.25, 0.5, 0.9, 0.99} from each converged ridge.
 Checks per converged scene: finite h_r and fields, tip angle within 0.5° of θ_S, β finite
@@ -87,26 +89,38 @@ def plot(rows, path):
     plt.close(fig)
 
 
-def main(resolution: str = "coarse") -> dict:
+def main(resolution: str = "coarse", only_refused: bool = False) -> dict:
     import softridge
 
     softridge.enable_x64()
-    rows = []
     scenes = [(s, th, "neo-hookean", None) for th in THETAS for s in S_VALUES]
     scenes += [(s, 120.0, "gent", I_m) for I_m, s in GENT]
-    for s, theta, model, I_m in scenes:
-        r = run_scene(s, theta, model, I_m, resolution)
+    path = HERE / "results" / "stability.json"
+    kept = {}
+    if only_refused:
+        old = json.loads(path.read_text())
+        if old["resolution"] != resolution:
+            raise SystemExit(f"{path} holds resolution {old['resolution']!r}, not {resolution!r}")
+        kept = {(r["s"], r["theta_s"], r["model"], r["I_m"]): r for r in old["scenes"] if r["status"] == "converged"}
+    rows = []
+    for scene in scenes:
+        if scene in kept:
+            rows.append(kept[scene] | {"version": kept[scene].get("version", "≤ 0.2.0")})
+            continue
+        s, theta, model, I_m = scene
+        r = run_scene(s, theta, model, I_m, resolution) | {"version": softridge.__version__}
         rows.append(r)
         print(f"{model:11s} I_m={I_m} θ={theta:6.1f} s={s:8.0e}: {r['status']:9s} {r['time_s']:6.1f} s "
               + (r.get("error", "") or f"h_r={r['ridge_height']:.6g} tip err {r['tip_angle_error']:+.3f}°"), flush=True)
     counts = {k: sum(r["status"] == k for r in rows) for k in ("converged", "refused", "invalid", "silent failure")}
     out = {"resolution": resolution, "machine": machine(), "counts": counts, "scenes": rows}
     (HERE / "results").mkdir(exist_ok=True)
-    (HERE / "results" / "stability.json").write_text(json.dumps(out, indent=1, default=float))
+    path.write_text(json.dumps(out, indent=1, default=float))
     plot(rows, HERE / "results" / "stability_map.png")
     print(counts)
     return out
 
 
 if __name__ == "__main__":
-    main(*(sys.argv[1:2]))
+    args = [a for a in sys.argv[1:] if a != "--refused"]
+    main(*args[:1], only_refused="--refused" in sys.argv[1:])

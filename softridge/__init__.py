@@ -23,7 +23,7 @@ from .solution import RidgeSolution
 from .sweep import cached_solution, load_sweep, save_sweep, sweep
 from .units import Experiment, force_at
 
-__version__ = "0.2.0"
+__version__ = "0.2.1"
 
 __all__ = [
     "BetaData",

@@ -11,6 +11,7 @@ import dataclasses
 from typing import Callable
 
 import numpy as np
+import scipy.sparse.linalg as spla
 
 from .errors import SolverError
 from .linsolve import Factorization
@@ -22,8 +23,12 @@ class ContinuationOptions:
     initial_step: float = 0.25  # first load increment, as a fraction of the target
     min_step: float = 1e-3  # give up below this fraction of the target
     growth: float = 2.0  # after an easy step (≤ easy_iterations Newton iterations)
-    easy_iterations: int = 4
+    easy_iterations: int = 6
     max_steps: int = 200
+    # Newton iterations per load step before the step is halved: a step that needs more
+    # is cheaper to retry at half the increment than to grind on (thin layers: 25
+    # iterations at a tenth of the residual drop were measured)
+    step_iterations: int = 12
 
 
 @dataclasses.dataclass
@@ -31,46 +36,52 @@ class ContinuationRecord:
     loads: list = dataclasses.field(default_factory=list)
     iterations: list = dataclasses.field(default_factory=list)
     rejected: list = dataclasses.field(default_factory=list)
+    states: list = dataclasses.field(default_factory=list)  # the equilibrium at each load
 
 
 def continuation(
     make_problem: Callable[[float], object],
     tangent_rhs: np.ndarray,
-    z_rest: np.ndarray,
+    z_start: np.ndarray,
     target: float,
     newton_options: NewtonOptions = NewtonOptions(),
     options: ContinuationOptions = ContinuationOptions(),
+    start_load: float = 0.0,
 ):
-    """Follow the solution from load 0 (z_rest) to ``target``.
+    """Follow the solution from ``start_load`` (equilibrium z_start; at rest for 0)
+    to ``target``.
 
     make_problem(load) → NewtonProblem; tangent_rhs = −∂r/∂λ. Returns
     (z, factorization, NewtonStats summed over all steps, ContinuationRecord).
     """
     stats = NewtonStats()
     rec = ContinuationRecord()
-    load, z, factor = 0.0, np.array(z_rest, float), None
-    step = options.initial_step * target
+    load, z, factor = float(start_load), np.array(z_start, float), None
+    step = options.initial_step * (target - load)
+    step_options = dataclasses.replace(
+        newton_options, max_iterations=min(newton_options.max_iterations, options.step_iterations))
     for _ in range(options.max_steps):
         if load >= target:
             break
         trial_load = min(target, load + step)
         problem = make_problem(trial_load)
-        if factor is None:  # tangent at rest needs the Hessian there
+        if factor is None:  # the first tangent needs the Hessian at the start
             factor = Factorization(problem.hessian(z), newton_options.backend)
             stats.factorizations += 1
-        z_pred = z + (trial_load - load) * factor.solve(tangent_rhs)
-        z_new, st, f_new = newton(problem, z_pred, newton_options, factor)
+        z_pred = _predictor(problem, z, (trial_load - load) * _tangent(problem, z, factor, tangent_rhs))
+        z_new, st, f_new = newton(problem, z_pred, step_options, factor)
         stats.merge(st)
         if st.converged:
             load, z, factor = trial_load, z_new, f_new
             rec.loads.append(load)
             rec.iterations.append(st.iterations)
+            rec.states.append(z)
             if st.iterations <= options.easy_iterations:
                 step *= options.growth
         else:
             rec.rejected.append((trial_load, st.message))
             step *= 0.5
-            if step < options.min_step * target:
+            if step < options.min_step * (target - float(start_load)):
                 raise SolverError(
                     f"continuation in γ/γ_s stalled at load {load:.6g} of {target:.6g}",
                     {
@@ -85,3 +96,35 @@ def continuation(
                 )
     stats.converged = True
     return z, factor, stats, rec
+
+
+def _tangent(problem, z: np.ndarray, factor, rhs: np.ndarray) -> np.ndarray:
+    """dz/dλ = H(z)⁻¹ rhs at the converged state. The factorisation may be an older
+    one (Newton reuses it as a preconditioner), so the back-substitution is polished
+    by GMRES on exact Hessian-vector products at z — a handful of them."""
+    t0 = factor.solve(rhs)
+    A = spla.LinearOperator((z.size, z.size), matvec=lambda v: problem.hvp(z, v), dtype=float)
+    t, info = spla.gmres(A, rhs, x0=t0, M=factor.as_operator(), rtol=1e-8, atol=0.0, restart=TANGENT_KRYLOV,
+                         maxiter=1)
+    return t if np.all(np.isfinite(t)) else t0
+
+
+TANGENT_KRYLOV = 10
+PREDICTOR_FRACTIONS = (1.0, 0.5, 0.25, 0.0)
+
+
+def _predictor(problem, z: np.ndarray, dz: np.ndarray) -> np.ndarray:
+    """The start of Newton at the new load: z + c·dz for the fraction c in
+    PREDICTOR_FRACTIONS with the smallest residual. On stiff thin layers the linear
+    extrapolation can overshoot into states with residuals 100× those of the
+    previous equilibrium (measured at s = 1e4), so it is checked before it is used."""
+    best, best_norm = z, np.inf
+    for c in PREDICTOR_FRACTIONS:
+        trial = z + c * dz
+        if not problem.admissible(trial):
+            continue
+        r = problem.residual(trial)
+        norm = float(np.linalg.norm(r)) if np.all(np.isfinite(r)) else np.inf
+        if norm < best_norm:
+            best, best_norm = trial, norm
+    return best

@@ -26,7 +26,7 @@ from .energy import hessian_values, hessian_vector_product, residual, strain_mar
 from .errors import SolverError
 from .material import make_material
 from .mesh import prolongate, refine
-from .newton import NewtonOptions, NewtonProblem, newton
+from .newton import NewtonOptions, NewtonProblem, NewtonStats, newton
 from .parameters import validate_parameters
 from .resolution import get_resolution, scene_mesh
 from .solution import RidgeSolution, tip_angle
@@ -152,6 +152,11 @@ def solve_ridge(
         raise
     heights = [_ridge_height(disc, z)]
     dofs = [disc.n_dofs]
+    levels = [disc]
+    # equilibria met on the way, (load, level, state): where the interpolated solution
+    # of the coarser level fails on the finer one, the finer level re-enters the path here
+    path = [(lam, 0, zk) for lam, zk in zip(rec.loads, rec.states, strict=True)]
+    restarts = []
     previous = None
     for _ in range(res.refinements):
         t0 = time.perf_counter()
@@ -160,25 +165,23 @@ def solve_ridge(
         previous, p0 = prolongate(disc.mesh, fine.mesh, u, p)
         z0 = fine.reduce(previous, p0)
         timings["mesh"] += time.perf_counter() - t0
-        z, st, factor = newton(newton_problem(fine, material, params.s, load), z0, newton_options)
+        problem = newton_problem(fine, material, params.s, load)
+        if problem.admissible(z0):
+            z, st, factor = newton(problem, z0, newton_options)
+        else:
+            st = NewtonStats(message="the interpolated state is inadmissible on the finer mesh "
+                             "(det F ≤ 0 or Gent's I ≥ I_m between the coarse quadrature points)")
         stats.merge(st)
         if not st.converged:
-            raise SolverError(
-                f"Newton did not converge on refinement level {fine.mesh.level}: {st.message}",
-                {
-                    "level": fine.mesh.level,
-                    "dofs": fine.n_dofs,
-                    "newton_iterations": st.iterations,
-                    "residual_history": st.residual_history,
-                    "ridge_heights_so_far": heights,
-                    "parameters": params.to_dict(),
-                    "suggestion": "try resolution='coarse' to inspect the scene, or a smaller load step "
-                    "(ContinuationOptions.initial_step)",
-                },
-            )
+            z, factor, start, rec_fine = _reenter_path(levels, fine, path, material, params, newton_options,
+                                                       continuation_options, stats, heights, st.message)
+            path += [(lam, len(levels), zk) for lam, zk in zip(rec_fine.loads, rec_fine.states, strict=True)]
+            restarts.append({"level": fine.mesh.level, "start_load": start, "loads": len(rec_fine.loads)})
         disc = fine
+        levels.append(fine)
         heights.append(_ridge_height(disc, z))
         dofs.append(disc.n_dofs)
+    timings["level_restarts"] = restarts
     u, p = disc.expand(z)
     if not (np.all(np.isfinite(u)) and np.all(np.isfinite(p))):
         raise SolverError("solution contains non-finite values", {"parameters": params.to_dict()})
@@ -207,6 +210,69 @@ def solve_ridge(
     )
 
 
+def _prolongate_state(levels: list, level: int, z: np.ndarray, fine: Discretization) -> np.ndarray:
+    """A state of ``levels[level]`` interpolated exactly onto ``fine`` (the next level
+    after ``levels[-1]``), one red refinement at a time."""
+    chain = levels[level:] + [fine]
+    for coarse, finer in zip(chain[:-1], chain[1:], strict=True):
+        u, p = coarse.expand(z)
+        z = finer.reduce(*prolongate(coarse.mesh, finer.mesh, u, p))
+    return z
+
+
+MAX_REENTRY_TRIES = 3  # Newton solves from earlier equilibria before starting from rest
+
+
+def _reenter_path(levels, fine, path, material, params, newton_options, continuation_options, stats,
+                  heights, message):
+    """Continuation on the finer level when Newton at full load fails there.
+
+    The interpolated full-load solution can be inadmissible on the finer mesh: its
+    quadrature points see the coarse polynomial between the coarse ones (measured:
+    det F = −0.18 at s = 1e4, θ_S = 82.8°; Ī = 3.7 > I_m = 3 for Gent at s = 1e3). The
+    equilibria at lower loads are less strained: start from the highest of them that
+    is admissible and converges on this level, then continue in the load to the
+    target (from rest if none does). Returns (z, factorization, start load, record).
+    """
+    target, s = params.gamma_ratio, params.s
+    tries = 0
+    start = None
+    for lam, level, zk in sorted(path, key=lambda e: (e[0], e[1]), reverse=True):
+        if lam >= target or tries >= MAX_REENTRY_TRIES:
+            continue
+        problem = newton_problem(fine, material, s, lam)
+        z0 = _prolongate_state(levels, level, zk, fine)
+        if not problem.admissible(z0):
+            continue
+        tries += 1
+        z, st, _ = newton(problem, z0, newton_options)
+        stats.merge(st)
+        if st.converged:
+            start = (lam, z)
+            break
+    if start is None:
+        start = (0.0, _rest_state(fine, material))
+    try:
+        z, factor, st, rec = continuation(
+            lambda lam: newton_problem(fine, material, s, lam), _tangent_rhs(fine, s), start[1], target,
+            newton_options, continuation_options, start_load=start[0])
+    except SolverError as err:
+        raise SolverError(
+            f"Newton did not converge on refinement level {fine.mesh.level} ({message}), and the load "
+            f"continuation on that level from {start[0]:.6g} failed: {err}",
+            err.diagnostics | {
+                "level": fine.mesh.level,
+                "dofs": fine.n_dofs,
+                "ridge_heights_so_far": heights,
+                "parameters": params.to_dict(),
+                "suggestion": "the base mesh under-resolves the scene: a custom Resolution with more "
+                "base elements per arm, or resolution='coarse' to inspect it",
+            },
+        ) from None
+    stats.merge(st)
+    return z, factor, start[0], rec
+
+
 def _interpolated_state(disc: Discretization, guess: RidgeSolution, material) -> np.ndarray:
     """The guess's fields at this mesh's nodes; beyond its domain (a narrower scene)
     the layer is at rest (u = 0, stress-free p), as at the guess's clamped wall."""
@@ -230,7 +296,7 @@ def _warm_start(disc, material, params, guess: RidgeSolution, newton_options):
     z, st, factor = newton(problem, z0, newton_options)
     if not st.converged:
         return None
-    rec = ContinuationRecord(loads=[params.gamma_ratio], iterations=[st.iterations])
+    rec = ContinuationRecord(loads=[params.gamma_ratio], iterations=[st.iterations], states=[z])
     return z, factor, st, rec
 
 

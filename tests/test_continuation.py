@@ -1,0 +1,77 @@
+"""Load continuation: the tangent predictor, restarts from an intermediate equilibrium,
+and the refinement level re-entering the load path where the interpolated coarse
+solution is inadmissible on the finer mesh."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from softridge import continuation as cont
+from softridge import ridge
+from softridge.assembly import discretize
+from softridge.linsolve import Factorization
+from softridge.material import make_material
+from softridge.parameters import validate_parameters
+from softridge.resolution import PRESETS, get_resolution, scene_mesh
+
+
+@pytest.fixture(scope="module")
+def scene():
+    params = validate_parameters(1.0, 120.0, "neo-hookean", None)
+    disc = discretize(scene_mesh(params, get_resolution("coarse")))
+    material = make_material("neo-hookean", None)
+    return params, disc, material
+
+
+def _solve_to(scene, load, start=(0.0, None)):
+    params, disc, material = scene
+    z0 = ridge._rest_state(disc, material) if start[1] is None else start[1]
+    return cont.continuation(lambda lam: ridge.newton_problem(disc, material, params.s, lam),
+                             ridge._tangent_rhs(disc, params.s), z0, load, start_load=start[0])
+
+
+def test_restart_from_an_intermediate_equilibrium(scene):
+    """Continuing from the equilibrium at half load reaches the same state as from rest,
+    and the record lists only the loads above the start, with their states."""
+    z_full, _, _, _ = _solve_to(scene, 1.0)
+    z_half, _, _, _ = _solve_to(scene, 0.5)
+    z, _, _, rec = _solve_to(scene, 1.0, start=(0.5, z_half))
+    assert min(rec.loads) > 0.5 and rec.loads[-1] == pytest.approx(1.0)
+    assert len(rec.states) == len(rec.loads)
+    np.testing.assert_allclose(rec.states[-1], z)
+    assert np.abs(z - z_full).max() < 1e-8 * (1.0 + np.abs(z_full).max())
+
+
+def test_tangent_from_a_stale_factorisation_is_the_load_derivative(scene):
+    """dz/dλ from the factorisation of a load step behind (what Newton hands over after
+    inexact steps), polished by GMRES on exact Hessian-vector products, matches the
+    centred difference of equilibria in the load far better than the raw back-substitution."""
+    params, disc, material = scene
+    lam, d = 0.8, 1e-3
+    z, _, _, _ = _solve_to(scene, lam)
+    z_lo, _, _, _ = _solve_to(scene, lam - d)
+    z_hi, _, _, _ = _solve_to(scene, lam + d)
+    problem = ridge.newton_problem(disc, material, params.s, lam)
+    stale = Factorization(problem.hessian(_solve_to(scene, lam - 0.1)[0]))
+    tangent = cont._tangent(problem, z, stale, ridge._tangent_rhs(disc, params.s))
+    fd = (z_hi - z_lo) / (2 * d)
+    assert np.linalg.norm(tangent - fd) < 1e-2 * np.linalg.norm(fd)  # measured: 3e-3
+    raw = stale.solve(ridge._tangent_rhs(disc, params.s))  # measured: 6e-2
+    assert np.linalg.norm(raw - fd) > 10 * np.linalg.norm(tangent - fd)
+
+
+def test_gent_near_its_limit_reenters_the_load_path(solve):
+    """Gent I_m = 3 at s = 1e3: the interpolated base solution has Ī > I_m at level-1
+    quadrature points (between the coarse ones), so level 1 restarts from the highest
+    earlier equilibrium that is admissible there and continues in the load. It agrees
+    with the paper's formulation, which needs no restart, within the error estimates."""
+    iso = solve(1e3, 120.0, model="gent", I_m=3.0)
+    restarts = iso.timings["level_restarts"]
+    assert [r["level"] for r in restarts] == [1]
+    assert 0.0 < restarts[0]["start_load"] < iso.parameters.gamma_ratio
+    paper = dataclasses.replace(PRESETS["coarse"], name="coarse-paper", formulation="paper")
+    old = solve(1e3, 120.0, model="gent", I_m=3.0, resolution=paper)
+    assert old.timings["level_restarts"] == []
+    assert abs(iso.ridge_height - old.ridge_height) <= iso.error_estimate + old.error_estimate
+    assert iso.tip_angle == pytest.approx(120.0, abs=0.5)

@@ -96,28 +96,43 @@ def main(resolution: str = "coarse", only_refused: bool = False) -> dict:
     scenes = [(s, th, "neo-hookean", None) for th in THETAS for s in S_VALUES]
     scenes += [(s, 120.0, "gent", I_m) for I_m, s in GENT]
     path = HERE / "results" / "stability.json"
-    kept = {}
+    kept, before, order = {}, {}, list(scenes)
     if only_refused:
         old = json.loads(path.read_text())
         if old["resolution"] != resolution:
             raise SystemExit(f"{path} holds resolution {old['resolution']!r}, not {resolution!r}")
-        kept = {(r["s"], r["theta_s"], r["model"], r["I_m"]): r for r in old["scenes"] if r["status"] == "converged"}
-    rows = []
-    for scene in scenes:
-        if scene in kept:
-            rows.append(kept[scene] | {"version": kept[scene].get("version", "≤ 0.2.0")})
+        # keep what converged, and what this version already reran (the file is written
+        # after every scene, so an interrupted rerun resumes); quick refusals first
+        before = {_key(r): r | {"version": r.get("version", "≤ 0.2.0")} for r in old["scenes"]}
+        kept = {k: r for k, r in before.items() if r["status"] == "converged" or r["version"] == softridge.__version__}
+        order = sorted(scenes, key=lambda sc: before[sc]["time_s"] if sc in before else 0.0)
+    done = dict(kept)
+    for scene in order:
+        if scene in done:
             continue
         s, theta, model, I_m = scene
         r = run_scene(s, theta, model, I_m, resolution) | {"version": softridge.__version__}
-        rows.append(r)
+        done[scene] = r
         print(f"{model:11s} I_m={I_m} θ={theta:6.1f} s={s:8.0e}: {r['status']:9s} {r['time_s']:6.1f} s "
               + (r.get("error", "") or f"h_r={r['ridge_height']:.6g} tip err {r['tip_angle_error']:+.3f}°"), flush=True)
+        out = _write(path, resolution, [done.get(sc, before.get(sc)) for sc in scenes if sc in done or sc in before])
+    out = _write(path, resolution, [done.get(sc, before.get(sc)) for sc in scenes if sc in done or sc in before])
+    plot(out["scenes"], HERE / "results" / "stability_map.png")
+    print(out["counts"])
+    return out
+
+
+def _key(row) -> tuple:
+    return (row["s"], row["theta_s"], row["model"], row["I_m"])
+
+
+def _write(path, resolution, rows) -> dict:
+    """Write the results so far (after every scene: an interrupted run keeps what it did;
+    in a rerun the rows not reached yet are the earlier ones, with their version)."""
     counts = {k: sum(r["status"] == k for r in rows) for k in ("converged", "refused", "invalid", "silent failure")}
     out = {"resolution": resolution, "machine": machine(), "counts": counts, "scenes": rows}
-    (HERE / "results").mkdir(exist_ok=True)
+    path.parent.mkdir(exist_ok=True)
     path.write_text(json.dumps(out, indent=1, default=float))
-    plot(rows, HERE / "results" / "stability_map.png")
-    print(counts)
     return out
 
 

@@ -175,10 +175,16 @@ def main() -> str:
                   "![stability map](results/stability_map.png)", ""]
         refused = [r for r in stab["scenes"] if r["status"] != "converged"]
         if refused:
-            lines += ["| model | I_m | θ_S | s | status | message |", "|---|---|---|---|---|---|"]
+            lines += ["| model | I_m | θ_S | s | status | version | message |", "|---|---|---|---|---|---|---|"]
             lines += [f"| {r['model']} | {r['I_m']} | {r['theta_s']} | {r['s']:g} | {r['status']} | "
-                      f"{r.get('error') or '; '.join(r.get('problems', []))} |" for r in refused]
+                      f"{r.get('version', '')} | {r.get('error') or '; '.join(r.get('problems', []))} |"
+                      for r in refused]
             lines.append("")
+        slow = sorted((r for r in stab["scenes"] if r["status"] == "converged"), key=lambda r: -r["time_s"])[:5]
+        if slow:
+            lines += ["Slowest converged scenes (ridge and β for all n, seconds): " + "; ".join(
+                f"{r['model']} {r['theta_s']}° s = {r['s']:g}" + (f" I_m = {r['I_m']:g}" if r["I_m"] else "")
+                + f": {r['time_s']:.0f}" for r in slow) + ".", ""]
     sw = _load("sweep.json")
     if sw:
         r = sw["runs"]

@@ -75,3 +75,18 @@ def test_gent_near_its_limit_reenters_the_load_path(solve):
     assert old.timings["level_restarts"] == []
     assert abs(iso.ridge_height - old.ridge_height) <= iso.error_estimate + old.error_estimate
     assert iso.tip_angle == pytest.approx(120.0, abs=0.5)
+
+
+def test_states_move_exactly_across_several_levels(scene):
+    """A base-level equilibrium carried two refinements up keeps its values at the base
+    nodes (they stay nodes of every finer level) and its ridge height."""
+    params, disc, material = scene
+    z, _, _, _ = _solve_to(scene, 1.0)
+    one = discretize(ridge.refine(disc.mesh))
+    two = discretize(ridge.refine(one.mesh))
+    z2 = ridge._prolongate_state([disc, one], 0, z, two)
+    u0, p0 = disc.expand(z)
+    u2, p2 = two.expand(z2)
+    np.testing.assert_allclose(u2[: disc.mesh.n_nodes], u0, atol=1e-13)
+    np.testing.assert_allclose(p2[: disc.mesh.n_vertices], p0, atol=1e-13)
+    assert ridge._ridge_height(two, z2) == pytest.approx(ridge._ridge_height(disc, z), abs=1e-14)

@@ -104,7 +104,7 @@ def _tangent(problem, z: np.ndarray, factor, rhs: np.ndarray) -> np.ndarray:
     by GMRES on exact Hessian-vector products at z — a handful of them."""
     t0 = factor.solve(rhs)
     A = spla.LinearOperator((z.size, z.size), matvec=lambda v: problem.hvp(z, v), dtype=float)
-    t, info = spla.gmres(A, rhs, x0=t0, M=factor.as_operator(), rtol=1e-8, atol=0.0, restart=TANGENT_KRYLOV,
+    t, _ = spla.gmres(A, rhs, x0=t0, M=factor.as_operator(), rtol=1e-8, atol=0.0, restart=TANGENT_KRYLOV,
                          maxiter=1)
     return t if np.all(np.isfinite(t)) else t0
 

@@ -238,7 +238,9 @@ def _reenter_path(levels, fine, path, material, params, newton_options, continua
     tries = 0
     start = None
     for lam, level, zk in sorted(path, key=lambda e: (e[0], e[1]), reverse=True):
-        if lam >= target or tries >= MAX_REENTRY_TRIES:
+        if tries >= MAX_REENTRY_TRIES:
+            break
+        if lam >= target:
             continue
         problem = newton_problem(fine, material, s, lam)
         z0 = _prolongate_state(levels, level, zk, fine)

@@ -85,6 +85,10 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
     if not np.all(np.isfinite(r)):
         st.message = "residual is not finite at the initial state"
         return z, st, factor
+    if not problem.admissible(z):  # no step from outside can be accepted
+        st.message = ("the initial state is inadmissible (det F ≤ 0, or Gent's I ≥ I_m, at a quadrature "
+                      "point)")
+        return z, st, factor
     for it in range(options.max_iterations + 1):
         rnorm = float(np.linalg.norm(r))
         st.residual_history.append(rnorm)

@@ -26,7 +26,7 @@ from .energy import hessian_values, hessian_vector_product, residual, strain_mar
 from .errors import SolverError
 from .material import make_material
 from .mesh import prolongate, refine
-from .newton import NewtonOptions, NewtonProblem, NewtonStats, newton
+from .newton import NewtonOptions, NewtonProblem, newton
 from .parameters import validate_parameters
 from .resolution import get_resolution, scene_mesh
 from .solution import RidgeSolution, tip_angle
@@ -165,12 +165,9 @@ def solve_ridge(
         previous, p0 = prolongate(disc.mesh, fine.mesh, u, p)
         z0 = fine.reduce(previous, p0)
         timings["mesh"] += time.perf_counter() - t0
-        problem = newton_problem(fine, material, params.s, load)
-        if problem.admissible(z0):
-            z, st, factor = newton(problem, z0, newton_options)
-        else:
-            st = NewtonStats(message="the interpolated state is inadmissible on the finer mesh "
-                             "(det F ≤ 0 or Gent's I ≥ I_m between the coarse quadrature points)")
+        # inadmissible when the finer quadrature points see the coarse field between the
+        # coarse ones: Newton returns at once and the level re-enters the load path
+        z, st, factor = newton(newton_problem(fine, material, params.s, load), z0, newton_options)
         stats.merge(st)
         if not st.converged:
             z, factor, start, rec_fine = _reenter_path(levels, fine, path, material, params, newton_options,
@@ -292,10 +289,7 @@ def _warm_start(disc, material, params, guess: RidgeSolution, newton_options):
     """(z, factorization, stats, record) from Newton at full load started at the
     interpolated guess, or None when Newton does not converge from there."""
     z0 = _interpolated_state(disc, guess, material)
-    problem = newton_problem(disc, material, params.s, params.gamma_ratio)
-    if not problem.admissible(z0):
-        return None
-    z, st, factor = newton(problem, z0, newton_options)
+    z, st, factor = newton(newton_problem(disc, material, params.s, params.gamma_ratio), z0, newton_options)
     if not st.converged:
         return None
     rec = ContinuationRecord(loads=[params.gamma_ratio], iterations=[st.iterations], states=[z])

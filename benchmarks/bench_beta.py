@@ -42,7 +42,7 @@ def sampling_scan(sol, n: float = 0.25) -> dict:
 
     from softridge.dissipation import Sampling, beta_from_displacement, line_sampling
 
-    g = sol.parameters.gamma_ratio
+    g = sol.scene.gamma_ratio
     rows = []
     for m in LINES_PER_OCTAVE:
         for P in POINTS:

@@ -27,8 +27,6 @@ def main(resolution: str = "default") -> dict:
     import jax
 
     import softridge
-    from softridge import differentiable
-
     softridge.enable_x64()
     rows = []
     for s, theta, n, I_m in SCENES:
@@ -36,11 +34,11 @@ def main(resolution: str = "default") -> dict:
         argnums = tuple(range(3 + len(extra)))
         # warm the JIT caches on a neighbouring scene
         jax.value_and_grad(softridge.beta_value, argnums=argnums)(s * 1.02, theta, n, *extra, resolution=resolution)
-        differentiable.clear_cache()
+        softridge.default_cache().clear()
         t0 = time.perf_counter()
         value = float(softridge.beta_value(s * 1.01, theta, n, *extra, resolution=resolution))
         t_value = time.perf_counter() - t0
-        differentiable.clear_cache()
+        softridge.default_cache().clear()
         t0 = time.perf_counter()
         v2, grads = jax.value_and_grad(softridge.beta_value, argnums=argnums)(s * 1.01, theta, n, *extra,
                                                                                resolution=resolution)
@@ -51,7 +49,7 @@ def main(resolution: str = "default") -> dict:
         print(f"s={s * 1.01:g} θ={theta:g} n={n:g} I_m={I_m}: β {t_value:.2f} s, value+grad {t_grad:.2f} s, "
               f"ratio {t_grad / t_value:.2f}", flush=True)
 
-    differentiable.clear_cache()
+    softridge.default_cache().clear()
     data = softridge.load_beta_data(HERE.parent / "examples" / "data" / "synthetic_beta_gent.csv")
     t0 = time.perf_counter()
     fit = softridge.fit_beta(data, fit=("n", "I_m"), n=0.5, I_m=20.0, resolution=resolution)

@@ -69,9 +69,9 @@ EDGE_ORDER = 9  # 5 Gauss–Legendre points per surface edge, as softridge.eleme
 def scene_mesh(resolution: str):
     """softridge's final-level mesh of the scene (what solve_ridge returns as sol.mesh)."""
     from softridge.mesh import refine
-    from softridge.parameters import validate_parameters
     from softridge.resolution import get_resolution
     from softridge.resolution import scene_mesh as base_mesh
+    from softridge.scene import validate_parameters
 
     res = get_resolution(resolution)
     mesh = base_mesh(validate_parameters(S, THETA_S, "neo-hookean", None), res)
@@ -325,9 +325,9 @@ def solve_skfem_levels(resolution: str) -> dict:
     The mesh hierarchy and the interpolation are softridge's (numpy); all assembly and
     solves are skfem's."""
     from softridge.mesh import prolongate, refine
-    from softridge.parameters import validate_parameters
     from softridge.resolution import get_resolution
     from softridge.resolution import scene_mesh as base_mesh
+    from softridge.scene import validate_parameters
 
     res = get_resolution(resolution)
     t0 = time.perf_counter()
@@ -405,7 +405,7 @@ def check_against_softridge(mesh, problem: PeerProblem) -> dict:
     import softridge
     from softridge.assembly import discretize
     from softridge.energy import hessian_values, residual
-    from softridge.material import NeoHookean
+    from softridge.materials import NeoHookean
 
     softridge.enable_x64()
     disc = discretize(mesh)
@@ -416,8 +416,8 @@ def check_against_softridge(mesh, problem: PeerProblem) -> dict:
     x = random_state(problem, 3)
     z = x[sk_free]
     a, nf = disc.arrays, disc.n_full
-    r_sr = np.asarray(residual(jnp.asarray(z), a, NeoHookean(isochoric=False), S, LOAD, n_full=nf))
-    H_sr = disc.csr(np.asarray(hessian_values(jnp.asarray(z), a, NeoHookean(isochoric=False), S, n_full=nf)))
+    r_sr = np.asarray(residual(jnp.asarray(z), a, NeoHookean(formulation="paper"), S, LOAD, n_full=nf))
+    H_sr = disc.csr(np.asarray(hessian_values(jnp.asarray(z), a, NeoHookean(formulation="paper"), S, n_full=nf)))
     r_sk = problem.residual(x, LOAD)[perm]
     H_sk = problem.tangent(x)[perm][:, perm]
     return {"same_constraints": same_constraints,
@@ -428,9 +428,9 @@ def check_against_softridge(mesh, problem: PeerProblem) -> dict:
 
 def checks() -> dict:
     """Mesh conversion, tangent and discretisation checks on the coarse scene (base and final level)."""
-    from softridge.parameters import validate_parameters
     from softridge.resolution import get_resolution
     from softridge.resolution import scene_mesh as base_mesh
+    from softridge.scene import validate_parameters
 
     base = base_mesh(validate_parameters(S, THETA_S, "neo-hookean", None), get_resolution("coarse"))
     small = PeerProblem(base)

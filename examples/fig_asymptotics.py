@@ -23,7 +23,7 @@
 # a divergence ε ∝ R^{−(1+n)} (eq. arfm_epsilon) that stays integrable for n < 1.
 #
 # * **(a)** ε at Φ = −2 (close to the angle of maximum dissipation) against the
-#   reference distance R to the tip: numerics (symbols, `softridge.asymptotics.compare_tip`)
+#   reference distance R to the tip: numerics (symbols, `softridge.tip.compare_tip`)
 #   and eq. (epsilonasymptotic) (lines), no adjustable parameter.
 # * **(b)** the angular dependence ε(R, Φ)/max_Φ ε_asym(R, ·) at a few R against
 #   sin Φ sin(nΦ)/max: the numerics approach it as R decreases.
@@ -42,6 +42,8 @@ import numpy as np
 import softridge
 from softridge import figures, plotting
 
+FIGURE = "asymptotics"  # the paper's figure this script draws (softridge figures reads it)
+
 QUICK_DEFAULT = figures.quick_default()
 
 
@@ -52,7 +54,7 @@ QUICK_DEFAULT = figures.quick_default()
 # %%
 def angular_profile(solution, n: float, R, phis, sampling: str):
     """ε(R_i, Φ_j) / max_Φ ε_asym(R_i, Φ) (numerics) and the same for eq. (epsilonasymptotic)."""
-    eps = np.array([softridge.asymptotics.compare_tip(solution, n, R=R, Phi=p, sampling=sampling).epsilon
+    eps = np.array([softridge.tip.compare_tip(solution, n, R=R, Phi=p, sampling=sampling).epsilon
                     for p in phis]).T
     shape = np.asarray(softridge.asymptotics.epsilon_angular(phis, n))
     peak = np.asarray(softridge.asymptotics.epsilon_asymptotic(R, -2.0, solution.theta_s, n, solution.s))
@@ -77,7 +79,7 @@ def main(out: str | Path = "out/asymptotics", quick: bool = QUICK_DEFAULT, cache
     fig, (ax, bx) = plotting.subplots(1, 2, size=(7.4, 3.0))
     numbers = {"s": s, "theta_s": theta_s, "Phi": Phi, "resolution": res, "R_over_ec": R / s}
     for k, n in enumerate(ns):
-        tip = softridge.asymptotics.compare_tip(sol, n, R=R, Phi=Phi, sampling=res)
+        tip = softridge.tip.compare_tip(sol, n, R=R, Phi=Phi, sampling=res)
         colour = f"C{k}"
         ax.loglog(R / s, tip.epsilon, "o", color=colour, mfc="none", label=rf"numerics, $n = {n:g}$")
         ax.loglog(R / s, tip.epsilon_asymptotic, "-", color=colour, label="eq. (epsilonasymptotic)" if k == 0 else None)

@@ -35,6 +35,8 @@ import numpy as np
 import softridge
 from softridge import figures, plotting
 
+FIGURE = "beta_lec_exp"  # the paper's figure this script draws (softridge figures reads it)
+
 QUICK_DEFAULT = figures.quick_default()
 
 

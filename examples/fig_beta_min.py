@@ -36,6 +36,8 @@ import numpy as np
 import softridge
 from softridge import figures, plotting
 
+FIGURE = "beta_min"  # the paper's figure this script draws (softridge figures reads it)
+
 QUICK_DEFAULT = figures.quick_default()
 THICK = 0.01  # s of the thick-layer plateau (β within its error of β_∞ there, Fig. beta_lec_n)
 

@@ -39,6 +39,8 @@ import numpy as np
 import softridge
 from softridge import figures, plotting
 
+FIGURE = "dissipation2"  # the paper's figure this script draws (softridge figures reads it)
+
 QUICK_DEFAULT = figures.quick_default()
 
 

@@ -19,7 +19,7 @@
 # regimes, both predicted by linear theory (`softridge.linear.ridge_height`, grey):
 #
 # * thick layers (s ≪ 1): h_r ≈ (γ/2πG) ln(GH/γ_s), the "x ln x" law in these units
-#   (blue line, `figures.thick_layer_ridge_height`);
+#   (blue line, `linear.thick_layer_ridge_height`);
 # * thin layers (s ≫ 1): h_r/H ~ (γ/γ_s) s^{1/4}, eq. (lin_ridgeheight) (triangle):
 #   large deformation keeps linear theory's exponent although strains h_r/H diverge.
 #
@@ -35,7 +35,9 @@ from pathlib import Path
 import numpy as np
 
 import softridge
-from softridge import figures, plotting
+from softridge import figures, linear, plotting
+
+FIGURE = "hr"  # the paper's figure this script draws (softridge figures reads it)
 
 QUICK_DEFAULT = figures.quick_default()
 
@@ -78,7 +80,7 @@ def main(out: str | Path = "out/hr", quick: bool = QUICK_DEFAULT, cache_dir: str
     linear_ratio = (scaled / (ds["ridge_height_linear"] / ds["gamma_ratio"])).values
     numbers = {"resolution": ds.attrs["resolution"], "s": S, "theta_s": ds["theta_s"].values,
                "scaled_ridge_height": scaled.values, "thin_slope": slopes,
-               "thick_over_guide": (scaled.isel(s=0) / figures.thick_layer_ridge_height(S[0])).values,
+               "thick_over_guide": (scaled.isel(s=0) / linear.thick_layer_ridge_height(S[0])).values,
                "over_linear_theory": linear_ratio, "converged": ds["converged"].values,
                "failures": ds.attrs["failed"]}
     return figures.save(fig, out, "hr", numbers)

@@ -35,6 +35,8 @@ import numpy as np
 import softridge
 from softridge import figures, plotting
 
+FIGURE = "hr_gent"  # the paper's figure this script draws (softridge figures reads it)
+
 QUICK_DEFAULT = figures.quick_default()
 S_PROFILE = float(10.0**2.5)  # γ_s/GH = 3.16e2 of panel (b)
 

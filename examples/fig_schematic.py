@@ -36,6 +36,8 @@ import numpy as np
 import softridge
 from softridge import figures, plotting
 
+FIGURE = "schematic"  # the paper's figure this script draws (softridge figures reads it)
+
 QUICK_DEFAULT = figures.quick_default()
 
 
@@ -90,7 +92,7 @@ def main(out: str | Path = "out/schematic", quick: bool = QUICK_DEFAULT, cache_d
     ax.triplot(ref[:, 0], ref[:, 1], tri, color="0.75", lw=0.3)
     ax.triplot(cur[:, 0], cur[:, 1], tri, color="k", lw=0.35)
     tip = (0.0, 1.0 + sol.ridge_height)
-    draw_tensions(ax, tip, sol.tip_angle, sol.parameters.gamma_ratio, length=0.3)
+    draw_tensions(ax, tip, sol.tip_angle, sol.scene.gamma_ratio, length=0.3)
     ax.set_xlim(-window, window)
     ax.set_ylim(0.0, 1.0 + sol.ridge_height + 0.4)
     ax.set_aspect("equal")

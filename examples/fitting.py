@@ -34,6 +34,8 @@ import numpy as np
 import softridge
 from softridge import figures, linear, plotting
 
+EXAMPLE = "fitting"  # listed by softridge.figures.user_examples
+
 QUICK_DEFAULT = figures.quick_default()
 DATA = Path(__file__).resolve().parent / "data" / "synthetic_beta_gent.csv"
 

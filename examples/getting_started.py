@@ -26,6 +26,8 @@ from pathlib import Path
 import softridge
 from softridge import figures, plotting
 
+EXAMPLE = "getting_started"  # listed by softridge.figures.user_examples
+
 QUICK_DEFAULT = figures.quick_default()  # SOFTRIDGE_QUICK=1: coarse meshes for notebooks and CI
 
 

@@ -32,7 +32,9 @@ import jax
 import numpy as np
 
 import softridge
-from softridge import differentiable, figures, plotting
+from softridge import figures, plotting
+
+EXAMPLE = "gradients"  # listed by softridge.figures.user_examples
 
 QUICK_DEFAULT = figures.quick_default()
 
@@ -43,7 +45,7 @@ QUICK_DEFAULT = figures.quick_default()
 
 # %%
 def central_difference(sol, name: str, h: float, n: float) -> dict:
-    p = getattr(sol.parameters, name)
+    p = getattr(sol.scene, name)
     plus, minus = (softridge.resolve_ridge(sol, **{name: p + sign * h}) for sign in (1.0, -1.0))
     beta = [softridge.beta(x.s, x.theta_s, n, solution=x).beta[0] for x in (plus, minus)]
     return {"beta": (beta[0] - beta[1]) / (2 * h), "ridge_height": (plus.ridge_height - minus.ridge_height) / (2 * h)}
@@ -61,7 +63,7 @@ def main(out: str | Path = "out/gradients", quick: bool = QUICK_DEFAULT, s: floa
     softridge.enable_x64()
     res = "coarse" if quick else "default"
     sol = softridge.solve_ridge(s, theta_s, resolution=res)
-    differentiable.remember(sol)  # beta_value and ridge_height_value use this very solve
+    softridge.ridge.remember(sol)  # beta_value and ridge_height_value use this very solve
     beta, dbeta = jax.value_and_grad(softridge.beta_value, argnums=(0, 1, 2))(s, theta_s, n, resolution=res)
     dh = jax.grad(softridge.ridge_height_value, argnums=(0, 1))(s, theta_s, resolution=res)
     adjoint = {"s": {"beta": float(dbeta[0]), "ridge_height": float(dh[0])},

@@ -5,7 +5,7 @@ import: call :func:`enable_x64` (the command line, tests and examples do) or set
 the environment variable ``JAX_ENABLE_X64=1`` before the first solve.
 """
 
-from . import asymptotics, data, linear, units
+from . import asymptotics, data, linear, materials, tip, units
 from ._config import enable_x64
 from .beta import BetaResult, beta
 from .continuation import ContinuationOptions
@@ -14,16 +14,19 @@ from .differentiable import beta_value, ridge_height_value
 from .dissipation import DissipationFields, Sampling, dissipation_fields
 from .errors import SolverError
 from .fit import FitResult, fit_beta, synthetic_beta_data
-from .material import Gent, NeoHookean
+from .force import ForceResult, force_at
+from .kernel import PowerLaw
+from .materials import Gent, Material, NeoHookean
 from .newton import NewtonOptions
-from .parameters import RidgeParameters
 from .resolution import PRESETS, Resolution
 from .ridge import resolve_ridge, solve_ridge
+from .scene import Scene, as_scene
 from .solution import RidgeSolution
+from .solver_cache import SolverCache, default_cache
 from .sweep import cached_solution, load_sweep, save_sweep, sweep
-from .units import Experiment, force_at
+from .units import Experiment
 
-__version__ = "0.2.1"
+__version__ = "0.3.0"
 
 __all__ = [
     "BetaData",
@@ -52,7 +55,15 @@ __all__ = [
     "NewtonOptions",
     "PRESETS",
     "Resolution",
-    "RidgeParameters",
+    "ForceResult",
+    "Material",
+    "PowerLaw",
+    "Scene",
+    "SolverCache",
+    "as_scene",
+    "default_cache",
+    "materials",
+    "tip",
     "RidgeSolution",
     "SolverError",
     "enable_x64",

@@ -18,7 +18,15 @@ import jax.numpy as jnp
 import numpy as np
 import scipy.sparse as sp
 
-from .element import EDGE_POINTS, EDGE_WEIGHTS, TRI_POINTS, TRI_WEIGHTS, edge_p2_derivatives, p1_values, p2_gradients
+from .element import (
+    EDGE_POINTS,
+    EDGE_WEIGHTS,
+    TRI_POINTS,
+    TRI_WEIGHTS,
+    edge_p2_derivatives,
+    p1_values,
+    physical_p2_gradients,
+)
 from .mesh import Mesh
 
 
@@ -79,14 +87,11 @@ def discretize(mesh: Mesh) -> Discretization:
     n_full = 2 * nn + nv
 
     # --- element geometry (straight-sided triangles: affine map)
-    v = nodes[elements[:, :3]]
-    J = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]], axis=-1)  # (ne, 2, 2): columns ∂X/∂ξ, ∂X/∂η
+    _, J = mesh.affine()  # (ne, 2, 2): columns ∂X/∂ξ, ∂X/∂η
     detJ = J[:, 0, 0] * J[:, 1, 1] - J[:, 0, 1] * J[:, 1, 0]
     if np.any(detJ <= 0):
         raise RuntimeError("mesh has inverted or degenerate elements")
-    Jinv = np.linalg.inv(J)  # (ne, 2, 2)
-    dN_ref = p2_gradients(TRI_POINTS)  # (nq, 6, 2)
-    grad_N = np.einsum("qak,ekd->eqad", dN_ref, Jinv)
+    grad_N = physical_p2_gradients(J, TRI_POINTS)
     weights = detJ[:, None] * TRI_WEIGHTS[None, :]
 
     elem_u = np.stack([2 * elements, 2 * elements + 1], axis=-1).reshape(-1, 12)

@@ -37,14 +37,14 @@ broadcast over their arguments and are differentiable (jax.grad, jax.jacfwd).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import jax.numpy as jnp
 import numpy as np
 from jax.scipy.special import gammaln
 
-from .checks import check_range, check_shapes
+from .angles import surface_energy_ratio
+from .checks import N_RANGE, check_range, check_shapes
 
 
 def _b(theta_s_deg):
@@ -126,7 +126,7 @@ def epsilon_asymptotic_dimensional(R, Phi, theta_s_deg, n, G, lam, U):
     return G * lam**n * epsilon_prefactor(theta_s_deg, n) * epsilon_angular(Phi, n) * (U / R) ** (n + 1.0)
 
 
-def _check_inputs(**checks):
+def check_inputs(**checks):
     """ValueError naming the first concrete input outside its range; ``checks`` maps a name
     to (value, lo, hi, closed ends "()", "(]", "[]"). Traced values are not checked; returns
     whether every input was concrete."""
@@ -144,11 +144,11 @@ def epsilon_asymptotic(R, Phi, theta_s_deg, n, s):
     units of H, s = γ_s/(GH), γ_s/γ = 1/(2 cos(θ_S/2)), P = epsilon_prefactor and
     A = epsilon_angular (see the module docstring for the derivation). Concrete inputs are
     checked: R > 0, −π ≤ Φ ≤ 0, 0 < θ_S ≤ 180°, 0 ≤ n < 1, s > 0, and the result must be finite."""
-    concrete = _check_inputs(R=(R, 0.0, math.inf, "()"), Phi=(Phi, -math.pi, 0.0, "[]"),
-                             theta_s_deg=(theta_s_deg, 0.0, 180.0, "(]"), n=(n, 0.0, 1.0, "[)"),
+    concrete = check_inputs(R=(R, 0.0, math.inf, "()"), Phi=(Phi, -math.pi, 0.0, "[]"),
+                             theta_s_deg=(theta_s_deg, 0.0, 180.0, "(]"), n=(n, *N_RANGE, "[)"),
                              s=(s, 0.0, math.inf, "()"))
     R, Phi, theta_s_deg, n, s = (jnp.asarray(x, dtype=float) for x in (R, Phi, theta_s_deg, n, s))
-    gamma_s_over_gamma = 0.5 / jnp.cos(jnp.deg2rad(theta_s_deg) / 2.0)
+    gamma_s_over_gamma = 1.0 / surface_energy_ratio(theta_s_deg)
     eps = (
         epsilon_prefactor(theta_s_deg, n)
         * epsilon_angular(Phi, n)
@@ -160,58 +160,3 @@ def epsilon_asymptotic(R, Phi, theta_s_deg, n, s):
         raise ValueError(f"epsilon_asymptotic overflows float64 at R = {np.min(R):g}, theta_s_deg = "
                          f"{np.min(theta_s_deg):g}, s = {np.min(s):g}: R^-(1+n) s^(n-1)/b² is too large there")
     return eps
-
-
-@dataclasses.dataclass(frozen=True)
-class TipComparison:
-    """Numerical ε against eq. (epsilonasymptotic) at points (R, Φ) near the tip."""
-
-    R: np.ndarray  # reference distance to the tip, units of H
-    Phi: float
-    epsilon: np.ndarray  # numerical ε (units of α)
-    epsilon_asymptotic: np.ndarray
-    ratio: np.ndarray
-    exponent: float  # fitted d ln ε / d ln R
-    expected_exponent: float  # −(1 + n)
-    n: float
-
-
-def compare_tip(solution, n, R=None, Phi: float = -2.0, sampling="default") -> TipComparison:
-    """Compare the numerical dissipation density with eq. (epsilonasymptotic).
-
-    ``R`` in units of H (default: 9 values log-spaced over 1e-3 … 1e-2 γ_s/G, the
-    range of Fig. asymptotics); ε is taken on lines at depths −R sin Φ and
-    interpolated in X at R cos Φ (mirror image for Φ < −π/2).
-    """
-    from .dissipation import DEPTH_RANGE, dissipation_fields, validate_n
-    from .solution import RidgeSolution
-
-    if not isinstance(solution, RidgeSolution):
-        raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
-    n = validate_n(n)
-    s, theta = solution.s, solution.theta_s
-    if R is not None:
-        _check_inputs(R=(R, 0.0, math.inf, "()"))
-        R = np.atleast_1d(np.asarray(R, float))
-        if R.ndim != 1 or R.size == 0:
-            raise ValueError(f"R must be a number or a non-empty 1-D array, got shape {R.shape}")
-    else:
-        R = np.logspace(-3.0, -2.0, 9) * s
-    _check_inputs(Phi=(Phi, -math.pi, 0.0, "()"))
-    if np.ndim(Phi) != 0:
-        raise ValueError(f"Phi must be a scalar (one direction from the tip), got shape {np.shape(Phi)}")
-    Phi = float(Phi)
-    tip = solution.mesh.min_tip_element_size()
-    if np.any(R < 4.0 * tip) or np.any(R > 0.5):
-        raise ValueError(f"R must lie in [4 tip elements, 0.5 H] = [{4 * tip:.2e}, 0.5], "
-                         f"got {R.min():.2e} … {R.max():.2e}")
-    depths = -R * math.sin(Phi)
-    if np.any(depths < DEPTH_RANGE[0]):
-        raise ValueError(f"the sample lines' depth R·|sin Phi| must be ≥ {DEPTH_RANGE[0]:g} H: Phi = {Phi} is too "
-                         f"close to the surface for R = {R.min():.2e}")
-    fields = dissipation_fields(solution, n, depths=depths, sampling=sampling)
-    X = R * math.cos(Phi)
-    eps = np.array([np.interp(x, fields.X[i], fields.dissipation_density[i]) for i, x in enumerate(X)])
-    ref = np.asarray(epsilon_asymptotic(R, Phi, theta, n, s))
-    exponent = float(np.polyfit(np.log(R), np.log(np.abs(eps)), 1)[0]) if R.size > 1 else float("nan")
-    return TipComparison(R, Phi, eps, ref, eps / ref, exponent, -(1.0 + n), n)

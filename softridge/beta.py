@@ -10,22 +10,26 @@ from __future__ import annotations
 import dataclasses
 import time
 
+import jax
 import numpy as np
 
 from . import linear
+from .checks import is_concrete, validate_n
 from .dissipation import (
-    SAMPLINGS,
     beta_from_displacement,
     beta_parts_on_meshes,
     get_sampling,
     line_sampling,
     resample,
-    validate_n,
+    sampling_for,
 )
+from .frozen import freeze
+from .kernel import PowerLaw
 from .mesh import coarsen
-from .parameters import validate_parameters
 from .ridge import solve_ridge
+from .scene import as_scene
 from .solution import RidgeSolution
+from .solver_cache import resolve_cache
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,7 +47,7 @@ class BetaResult:
     beta_linear: tuple
     beta_hat_inf: tuple
     error_estimate: tuple
-    error_parts: tuple  # per n: {"mesh", "sampling", "tip"} contributions
+    error_parts: tuple  # per n: {"mesh", "sampling", "tip"} contributions (read-only mappings)
     s: float
     theta_s: float
     wall_time: float  # β from the solution (the static solve excluded)
@@ -61,7 +65,7 @@ class BetaResult:
             "beta_linear": pick(self.beta_linear),
             "beta_hat_inf": pick(self.beta_hat_inf),
             "error_estimate": pick(self.error_estimate),
-            "error_parts": pick(self.error_parts),
+            "error_parts": pick([dict(p) for p in self.error_parts]),
             "wall_time_s": self.wall_time + self.solve_time,
             "beta_time_s": self.wall_time,
             "solve_time_s": self.solve_time,
@@ -70,67 +74,116 @@ class BetaResult:
         }
 
 
-def beta(s, theta_s, n, model="neo-hookean", I_m=None, *, solution: RidgeSolution | None = None,
-         resolution="default", sampling=None) -> BetaResult:
-    """Dissipation factor β of eq. (beta_num) for one scene and one or several n ∈ (0, 1).
+def beta(s, theta_s=None, n=None, material=None, I_m=None, *, model=None, solution: RidgeSolution | None = None,
+         resolution="default", sampling=None, cache=None) -> BetaResult:
+    """Dissipation factor β of eq. (21) (beta_num) for one scene and one or several n ∈ (0, 1),
+    with linear theory beside it and an error estimate.
 
-    ``solution`` (a RidgeSolution of the same s, θ_S, model) skips the static solve.
-    ``sampling`` defaults to the preset named like the solution's resolution.
+    Parameters
+    ----------
+    s : float or Scene
+        γ_s/(GH), or a whole `Scene`.
+    theta_s : float
+        θ_S in degrees.
+    n : float or sequence of float
+        Chasset–Thirion exponents in (0, 1); one static solve serves them all.
+    material : Material or str, optional
+        The law (default Neo-Hookean).
+    I_m, model : optional
+        Conveniences that build the material (a given I_m means Gent).
+    solution : RidgeSolution, optional
+        A solution of the same scene: skips the static solve.
+    resolution : str or Resolution
+    sampling : Sampling or str, optional
+        Default: the preset named like the solution's resolution.
+    cache : SolverCache, optional
+
+    Returns
+    -------
+    BetaResult
+
+    Raises
+    ------
+    ValueError
+        For bad input (before any compute), or a solution of another scene.
+    SolverError
+        When the static solve fails.
+
+    Example
+    -------
+    >>> res = beta(1.0, 120.0, [0.25, 0.5])          # doctest: +SKIP
+    >>> res.beta, res.error_estimate                 # doctest: +SKIP
     """
+    traced = [name for name, x in (("s", s), ("theta_s", theta_s), ("n", n), ("I_m", I_m))
+              if not is_concrete(x) or any(not is_concrete(v) for v in np.atleast_1d(np.asarray(x, dtype=object)))]
+    if traced:
+        raise TypeError(f"softridge.beta is not differentiable (traced {', '.join(traced)}): it returns error "
+                        "estimates and linear theory beside β. Differentiate softridge.beta_value(s, theta_s, n, "
+                        "material) instead, e.g. jax.grad(softridge.beta_value, argnums=(0, 1, 2)).")
+    if isinstance(s, RidgeSolution) and solution is None:
+        raise ValueError("give the scene first and the solution as solution=…")
+    from .scene import Scene
+
+    if isinstance(s, Scene) and n is None:  # beta(scene, n)
+        theta_s, n = None, theta_s
+    scene = as_scene(s, theta_s, material, model=model, I_m=I_m)
+    if n is None:
+        raise ValueError("n: give one exponent or a sequence of exponents in (0, 1)")
     try:
-        values = np.atleast_1d(n)
+        values = np.atleast_1d(np.asarray(n, dtype=object))
     except ValueError:  # a ragged sequence
         raise ValueError(f"n must be one exponent or a 1-D sequence of exponents in (0, 1), got {n!r}") from None
+    if values.ndim != 1:
+        raise ValueError(f"n must be one exponent or a 1-D sequence of exponents in (0, 1), got {n!r}")
     ns = tuple(validate_n(v) for v in values)
     if not ns:
         raise ValueError("n must be one exponent or a sequence of exponents in (0, 1), got an empty sequence")
     if sampling is not None:
         get_sampling(sampling)  # before the solve
+    cache = resolve_cache(cache)
     if solution is None:
         t0 = time.perf_counter()
-        solution = solve_ridge(s, theta_s, model=model, I_m=I_m, resolution=resolution)
+        solution = solve_ridge(scene, resolution=resolution, cache=cache)
         solve_time = time.perf_counter() - t0
     else:
         if not isinstance(solution, RidgeSolution):
             raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
-        p, q = solution.parameters, validate_parameters(s, theta_s, model, I_m)
-        if not (np.isclose(p.s, q.s) and np.isclose(p.theta_s, q.theta_s) and p.model == q.model
-                and (p.I_m is None or np.isclose(p.I_m, q.I_m))):
-            raise ValueError(f"solution is for s={p.s}, theta_s={p.theta_s}, model={p.model!r}, I_m={p.I_m}, "
-                             f"not for s={s}, theta_s={theta_s}, model={model!r}, I_m={I_m}")
+        p = solution.scene
+        if not (np.isclose(p.s, scene.s) and np.isclose(p.theta_s, scene.theta_s)
+                and type(p.material) is type(scene.material)
+                and np.allclose(jax.tree_util.tree_leaves(p.material), jax.tree_util.tree_leaves(scene.material))):
+            raise ValueError(f"solution is for {p.to_dict()}, not for {scene.to_dict()}")
         solve_time = 0.0
     t0 = time.perf_counter()
-    if sampling is None:  # the sampling preset named like the solution's resolution
-        sampling = solution.resolution if solution.resolution in SAMPLINGS else "default"
-    smp = get_sampling(sampling)
-    ls = line_sampling(solution, smp)
+    smp = sampling_for(solution.resolution, sampling)
+    ls = line_sampling(solution, smp, cache=cache)
     half = max(2, smp.lines_per_octave // 2 + (smp.lines_per_octave // 2) % 2)
     coarse = dataclasses.replace(smp, lines_per_octave=half, points=max(8, smp.points // 2))
-    ls_coarse = line_sampling(solution, coarse)
-    g = solution.parameters.gamma_ratio
+    ls_coarse = line_sampling(solution, coarse, cache=cache)
+    g = solution.scene.gamma_ratio
     s = solution.s
     # the solution and its next-coarser level (its own field on its own mesh, read back
     # from the refinement) on the same lines: their difference is the mesh error alone,
     # and the pair weights of the convolution are shared
     fields, samplings = [solution.displacement], [ls]
     if solution.previous_displacement is not None and solution.mesh.level >= 1:
-        coarse_mesh = solution.workspace.get("coarse_mesh")
-        if coarse_mesh is None:  # kept: its recovery is then built once per solution
-            coarse_mesh = solution.workspace["coarse_mesh"] = coarsen(solution.mesh)
+        # kept: its recovery is then built once per solution
+        coarse_mesh = cache.get("coarse_mesh", solution.mesh, lambda: coarsen(solution.mesh))
         fields.append(solution.previous_displacement[: coarse_mesh.n_nodes])
-        samplings.append(resample(ls, coarse_mesh))
+        samplings.append(resample(ls, coarse_mesh, cache))
     values, errors, parts = [], [], []
     for nv in ns:
-        bs, tips = (np.asarray(x) for x in beta_parts_on_meshes(tuple(fields), tuple(samplings), s, g, nv)[:2])
+        kernel = PowerLaw(nv)
+        bs, tips = (np.asarray(x) for x in beta_parts_on_meshes(tuple(fields), tuple(samplings), s, g, kernel)[:2])
         b, tip_error = float(bs[0]), float(tips[0])
         if not np.isfinite(b):
             raise FloatingPointError(f"β is not finite for n = {nv}; the static solution may be unconverged")
         part = {"tip": tip_error,
-                "sampling": abs(b - float(beta_from_displacement(solution.displacement, ls_coarse, s, g, nv))),
+                "sampling": abs(b - float(beta_from_displacement(solution.displacement, ls_coarse, s, g, kernel))),
                 "mesh": abs(b - float(bs[1])) if len(bs) > 1 else float("nan")}
         values.append(b)
         errors.append(sum(part.values()))
-        parts.append(part)
+        parts.append(freeze(part))
     wall = time.perf_counter() - t0
     nn = np.array(ns)
     return BetaResult(

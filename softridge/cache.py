@@ -18,22 +18,21 @@ import os
 import tempfile
 from pathlib import Path
 
-from .parameters import RidgeParameters
 from .resolution import Resolution
+from .scene import Scene
 from .solution import RidgeSolution
 
-CACHE_FORMAT = 1
+CACHE_FORMAT = 2  # 2: keyed by the material's description
 
 
-def scene_key(params: RidgeParameters, resolution: Resolution, version: str) -> str:
+def scene_key(scene: Scene, resolution: Resolution, version: str) -> str:
     """Hex digest naming a scene's entry (floats by repr: exact, not rounded)."""
     spec = {
         "format": CACHE_FORMAT,
         "version": version,
-        "s": repr(float(params.s)),
-        "theta_s": repr(float(params.theta_s)),
-        "model": params.model,
-        "I_m": None if params.I_m is None else repr(float(params.I_m)),
+        "s": repr(float(scene.s)),
+        "theta_s": repr(float(scene.theta_s)),
+        "material": {k: (repr(v) if isinstance(v, float) else v) for k, v in scene.material.to_dict().items()},
         "resolution": dataclasses.asdict(resolution),
     }
     return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:32]

@@ -9,7 +9,7 @@ import sys
 import time
 from pathlib import Path
 
-from .material import MODELS
+from .materials import MODELS
 from .resolution import RESOLUTIONS
 
 
@@ -19,7 +19,7 @@ def _parser() -> argparse.ArgumentParser:
     r = sub.add_parser("ridge", help="static wetting ridge of one scene")
     r.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) in [1e-8, 1e5] (tested 1e-3 … 1e4)")
     r.add_argument("--theta", type=float, required=True, help="solid angle θ_S in degrees, in (0, 180)")
-    r.add_argument("--model", choices=MODELS, default="neo-hookean")
+    r.add_argument("--model", choices=MODELS, default=None, help="the law (default: gent with --Im, else neo-hookean)")
     r.add_argument("--Im", type=float, default=None, help="Gent's I_m > 0 (model gent only)")
     r.add_argument("--resolution", choices=RESOLUTIONS, default="default")
     r.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
@@ -29,7 +29,7 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) in [1e-8, 1e5]")
     b.add_argument("--theta", type=float, required=True, help="solid angle θ_S in degrees, in (0, 180)")
     b.add_argument("--n", type=float, nargs="+", required=True, help="Chasset–Thirion exponent(s) in (0, 1)")
-    b.add_argument("--model", choices=MODELS, default="neo-hookean")
+    b.add_argument("--model", choices=MODELS, default=None, help="the law (default: gent with --Im, else neo-hookean)")
     b.add_argument("--Im", type=float, default=None, help="Gent's I_m > 0 (model gent only)")
     b.add_argument("--resolution", choices=RESOLUTIONS, default="default")
     b.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
@@ -45,7 +45,9 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("--n0", type=float, default=0.5, help="starting n")
     f.add_argument("--Im0", type=float, default=None, help="starting (or fixed) I_m; implies the Gent model")
     f.add_argument("--resolution", choices=RESOLUTIONS, default="default")
-    f.add_argument("--method", choices=("levenberg-marquardt", "lbfgs"), default="levenberg-marquardt")
+    f.add_argument("--method", choices=("trf", "dogbox"), default="trf", help="SciPy least_squares trust region")
+    f.add_argument("--loss", choices=("linear", "soft_l1", "huber", "cauchy", "arctan"), default="linear",
+                   help="robust loss of the residuals (default: plain least squares)")
     f.add_argument("--out", type=Path, default=None, help="write OUT.png (data, fit, linear and NH curves), OUT.json")
     f.add_argument("--no-compare", action="store_true", help="skip the Neo-Hookean comparison curve (saves solves)")
     f.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
@@ -86,15 +88,16 @@ def _sweep(args) -> int:
 
 
 def _fit(args) -> int:
-    from . import differentiable, enable_x64, linear
+    from . import enable_x64, linear
     from .data import load_beta_data
+    from .differentiable import beta_value
     from .fit import fit_beta
 
     data = load_beta_data(args.data)
     names = tuple(x.strip() for x in args.fit.split(",") if x.strip())
     enable_x64()
     res = fit_beta(data, fit=names, theta_s=args.theta, n=args.n0, I_m=args.Im0, resolution=args.resolution,
-                   method=args.method, progress=True)
+                   method=args.method, loss=args.loss, progress=True)
     e, err = res.estimates, res.standard_errors
     for k in res.fitted:
         print(f"{k:10s} = {e[k]:.6g} ± {err[k]:.2g}")
@@ -102,16 +105,17 @@ def _fit(args) -> int:
           f"solves) in {res.wall_time:.1f} s; {'converged' if res.converged else 'NOT converged'}")
     summary = res.summary()
     if args.out is not None:
-        from .parameters import RidgeParameters
         from .plotting import plot_fit
+        from .scene import surface_energy_ratio
 
-        g = RidgeParameters(1.0, res.theta_s).gamma_ratio
+        g = surface_energy_ratio(res.theta_s)
         compare = {"linear theory": (res.s, e["amplitude"] * linear.beta_hat(res.s, e["n"], g))}
         if not args.no_compare:
-            compare["Neo-Hookean"] = (res.s, [e["amplitude"] * float(differentiable.beta_value(
+            compare["Neo-Hookean"] = (res.s, [e["amplitude"] * float(beta_value(
                 float(si), res.theta_s, e["n"], resolution=res.resolution)) for si in res.s])
         args.out.parent.mkdir(parents=True, exist_ok=True)
-        plot_fit(res, str(args.out) + ".png", compare=compare)
+        with _file_plots():
+            plot_fit(res, str(args.out) + ".png", compare=compare)
         Path(str(args.out) + ".json").write_text(json.dumps(summary | {
             "s": res.s.tolist(), "beta_data": res.beta_data.tolist(), "beta_fit": res.beta_fit.tolist()}, indent=1))
         print(f"wrote {args.out}.png, {args.out}.json")
@@ -123,14 +127,14 @@ def _fit(args) -> int:
 def _beta(args) -> int:
     from . import enable_x64
     from .beta import beta
-    from .dissipation import validate_n
-    from .parameters import validate_parameters
+    from .checks import validate_n
+    from .scene import as_scene
 
-    validate_parameters(args.s, args.theta, args.model, args.Im)
+    scene = as_scene(args.s, args.theta, model=args.model, I_m=args.Im)
     for n in args.n:
         validate_n(n)
     enable_x64()
-    res = beta(args.s, args.theta, args.n, model=args.model, I_m=args.Im, resolution=args.resolution)
+    res = beta(scene, n=args.n, resolution=args.resolution)
     for n, b, bl, e in zip(res.n, res.beta, res.beta_linear, res.error_estimate, strict=True):
         print(f"n = {n:g}:  β = {b:.6g} (± {e:.1e})   linear β̂ = {bl:.6g}")
     print(f"h_r/H = {res.solution.ridge_height:.6g};  solve {res.solve_time:.2f} s, β {res.wall_time:.2f} s")
@@ -141,16 +145,16 @@ def _beta(args) -> int:
 
 def _linear(args) -> int:
     from . import enable_x64, linear
-    from .dissipation import validate_n
-    from .parameters import validate_parameters
+    from .checks import validate_n
+    from .scene import check_theta, surface_energy_ratio
 
-    p = validate_parameters(1.0, args.theta)  # θ_S; s is checked against the linear theory's own range
+    theta = check_theta(args.theta)  # s is checked against the linear theory's own range
     validate_n(args.n)
     enable_x64()
-    g, s = p.gamma_ratio, args.s
+    g, s = float(surface_energy_ratio(theta)), args.s
     out = {
         "s": s,
-        "theta_s_deg": p.theta_s,
+        "theta_s_deg": theta,
         "n": args.n,
         "gamma_ratio": g,
         "beta_hat": float(linear.beta_hat(s, args.n, g)),
@@ -168,7 +172,10 @@ def _ridge(args) -> int:
 
     enable_x64()
     t0 = time.perf_counter()
-    sol = solve_ridge(args.s, args.theta, model=args.model, I_m=args.Im, resolution=args.resolution)
+    from .scene import as_scene
+
+    scene = as_scene(args.s, args.theta, model=args.model, I_m=args.Im)
+    sol = solve_ridge(scene, resolution=args.resolution)
     wall = time.perf_counter() - t0
     summary = sol.summary() | {"wall_time_s": wall}
     print(f"h_r/H         = {sol.ridge_height:.8g}  (± {sol.error_estimate:.1e})")
@@ -183,12 +190,23 @@ def _ridge(args) -> int:
         prof = {k: v.tolist() for k, v in sol.surface_profile().items()}
         base = str(args.out)
         Path(base + ".json").write_text(json.dumps(summary | {"surface_profile": prof}, indent=1))
-        plot_profile(sol, base + ".png")
+        with _file_plots():
+            plot_profile(sol, base + ".png")
         sol.save(base + ".npz")
         print(f"wrote {base}.json, {base}.png, {base}.npz")
     if args.json:
         print(json.dumps(summary))
     return 0
+
+
+def _file_plots():
+    """The command line writes figures to files: the Agg backend and the paper's style."""
+    import matplotlib
+
+    from .plotting import style
+
+    matplotlib.use("Agg")
+    return style()
 
 
 def main(argv=None) -> int:

@@ -1,8 +1,9 @@
-"""Continuation in the load γ/γ_s with a tangent predictor and an adaptive step.
+"""Continuation: follow r(z; t) = 0 from t = start to a target with an adaptive step.
 
-The load enters 𝒰 linearly through the point force, −(s λ / 2) u_Y(tip), so the
-tangent of the solution branch is dz/dλ = H⁻¹ (s/2) e_tip: one back-substitution
-with the factorisation Newton already has at the converged state.
+The one loop for every path softridge follows: the load γ/γ_s from rest (with a tangent
+predictor: the load enters 𝒰 linearly through the point force −(s t/2) u_Y(tip), so
+dz/dt = H⁻¹ (s/2) e_tip, one back-substitution with the factorisation Newton has), and
+the homotopy from one scene's parameters to another's on a fixed mesh (no predictor).
 """
 
 from __future__ import annotations
@@ -11,10 +12,9 @@ import dataclasses
 from typing import Callable
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
 from .errors import SolverError
-from .linsolve import Factorization
+from .linsolve import Factorization, polished_solve
 from .newton import NewtonOptions, NewtonStats, newton
 
 
@@ -41,22 +41,47 @@ class ContinuationRecord:
 
 def continuation(
     make_problem: Callable[[float], object],
-    tangent_rhs: np.ndarray,
+    tangent_rhs: np.ndarray | None,
     z_start: np.ndarray,
     target: float,
     newton_options: NewtonOptions = NewtonOptions(),
     options: ContinuationOptions = ContinuationOptions(),
     start_load: float = 0.0,
+    factor: Factorization | None = None,
+    what: str = "continuation in γ/γ_s",
 ):
-    """Follow the solution from ``start_load`` (equilibrium z_start; at rest for 0)
-    to ``target``.
+    """Follow the solution from ``start_load`` (equilibrium z_start) to ``target``.
 
-    make_problem(load) → NewtonProblem; tangent_rhs = −∂r/∂λ. Returns
-    (z, factorization, NewtonStats summed over all steps, ContinuationRecord).
+    Parameters
+    ----------
+    make_problem : callable
+        t ↦ NewtonProblem at path parameter t.
+    tangent_rhs : ndarray or None
+        −∂r/∂t for the tangent predictor (None: start each step from the last state).
+    z_start : ndarray
+        The equilibrium at ``start_load``.
+    target : float
+        Where to go.
+    newton_options, options : NewtonOptions, ContinuationOptions
+    start_load : float
+    factor : Factorization, optional
+        A factorisation at or near z_start (reused as preconditioner).
+    what : str
+        Names the path in the error message.
+
+    Returns
+    -------
+    z, factorization, NewtonStats summed over all steps, ContinuationRecord
+
+    Raises
+    ------
+    SolverError
+        When the step falls below ``options.min_step`` (diagnostics: the load reached,
+        the rejected steps, the last Newton message).
     """
     stats = NewtonStats()
     rec = ContinuationRecord()
-    load, z, factor = float(start_load), np.array(z_start, float), None
+    load, z = float(start_load), np.array(z_start, float)
     step = options.initial_step * (target - load)
     step_options = dataclasses.replace(
         newton_options, max_iterations=min(newton_options.max_iterations, options.step_iterations))
@@ -65,10 +90,13 @@ def continuation(
             break
         trial_load = min(target, load + step)
         problem = make_problem(trial_load)
-        if factor is None:  # the first tangent needs the Hessian at the start
-            factor = Factorization(problem.hessian(z), newton_options.backend)
-            stats.factorizations += 1
-        z_pred = _predictor(problem, z, (trial_load - load) * _tangent(problem, z, factor, tangent_rhs))
+        if tangent_rhs is None:
+            z_pred = z
+        else:
+            if factor is None:  # the first tangent needs the Hessian at the start
+                factor = Factorization(problem.hessian(z), newton_options.backend)
+                stats.factorizations += 1
+            z_pred = _predictor(problem, z, (trial_load - load) * _tangent(problem, z, factor, tangent_rhs))
         z_new, st, f_new = newton(problem, z_pred, step_options, factor)
         stats.merge(st)
         if st.converged:
@@ -83,7 +111,7 @@ def continuation(
             step *= 0.5
             if step < options.min_step * (target - float(start_load)):
                 raise SolverError(
-                    f"continuation in γ/γ_s stalled at load {load:.6g} of {target:.6g}",
+                    f"{what} stalled at {load:.6g} of {target:.6g}",
                     {
                         "load_reached": load,
                         "target_load": target,
@@ -103,9 +131,7 @@ def _tangent(problem, z: np.ndarray, factor, rhs: np.ndarray) -> np.ndarray:
     one (Newton reuses it as a preconditioner), so the back-substitution is polished
     by GMRES on exact Hessian-vector products at z — a handful of them."""
     t0 = factor.solve(rhs)
-    A = spla.LinearOperator((z.size, z.size), matvec=lambda v: problem.hvp(z, v), dtype=float)
-    t, _ = spla.gmres(A, rhs, x0=t0, M=factor.as_operator(), rtol=1e-8, atol=0.0, restart=TANGENT_KRYLOV,
-                         maxiter=1)
+    t, _ = polished_solve(factor, lambda v: problem.hvp(z, v), rhs, x0=t0, rtol=1e-8, restart=TANGENT_KRYLOV)
     return t if np.all(np.isfinite(t)) else t0
 
 

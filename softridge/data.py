@@ -59,11 +59,12 @@ import math
 import os
 import pathlib
 import re
+from types import MappingProxyType
 
 import numpy as np
 
 from . import units
-from .material import MODELS
+from .materials import MODELS, as_material
 
 __all__ = [
     "FORMAT_HEADER",
@@ -129,8 +130,8 @@ def _parse_metadata(key: str, text: str):
         kind = {"G": "pressure", "gamma_s": "surface energy", "gamma": "surface energy", "theta_s": "angle"}[key]
         value = units.parse_quantity_string(text, kind)
         if key == "theta_s":
-            return units._theta(value)
-        return units._positive(key, value)  # gamma's upper bound 2 gamma_s is checked once both are known
+            return units.solid_angle_degrees(value)
+        return units.positive(key, value)  # gamma's upper bound 2 gamma_s is checked once both are known
     if key == "model":
         if text not in MODELS:
             raise ValueError(f"must be one of {', '.join(MODELS)}, got {text!r}")
@@ -174,15 +175,18 @@ def _scene(meta: dict, where, thickness_unit: str):
             raise ValueError(f"{where(None)}thickness column 'H [{thickness_unit}]' has a unit, so metadata "
                              f"fields 'G' and 'gamma_s' are needed to compute s = gamma_s/(G H) "
                              f"(missing: {', '.join(missing)}); or use the dimensionless column '{DIMENSIONLESS}'")
-    if meta.get("I_m") is not None and meta.get("model") != "gent":
-        raise ValueError(f"{where('I_m')}'I_m' applies only to 'model: gent'")
+    if meta.get("I_m") is not None or meta.get("model") is not None:
+        try:  # the one rule of which law takes which parameter
+            as_material(model=meta.get("model") or "neo-hookean", I_m=meta.get("I_m"))
+        except ValueError as exc:
+            raise ValueError(f"{where('I_m' if meta.get('I_m') is not None else 'model')}{exc}") from None
     return theta, gamma
 
 
 def _thickness(G, gamma_s, thickness_unit, values):
     """(s, H or None) from the thickness column's values."""
     if thickness_unit == DIMENSIONLESS:
-        s = units._result("s", "1/(GH/gamma_s)", lambda: np.divide(1.0, values))
+        s = units.checked_result("s", "1/(GH/gamma_s)", lambda: np.divide(1.0, values))
         H = units.thickness(G, gamma_s, s) if G is not None and gamma_s is not None else None
     else:
         H = np.asarray(units.parse_length(values, thickness_unit), dtype=float)
@@ -366,9 +370,9 @@ def make_beta_data(beta, *, s=None, H=None, beta_err=None, theta_s=None, gamma=N
     meta["synthetic"] = bool(synthetic)
     for key, value in (("G", G), ("gamma_s", gamma_s), ("gamma", gamma)):
         if value is not None:
-            meta[key] = units._scalar(key, units._positive(key, value))
+            meta[key] = units.scalar(key, units.positive(key, value))
     if theta_s is not None:
-        meta["theta_s"] = units._scalar("theta_s", units._theta(theta_s))
+        meta["theta_s"] = units.scalar("theta_s", units.solid_angle_degrees(theta_s))
     for key, value in (("model", model), ("I_m", I_m), ("n", n)):
         if value is not None:
             try:
@@ -383,7 +387,7 @@ def make_beta_data(beta, *, s=None, H=None, beta_err=None, theta_s=None, gamma=N
     if H is not None:
         if meta.get("G") is None or meta.get("gamma_s") is None:
             raise ValueError("H (thickness, m) needs G (Pa) and gamma_s (N/m) to compute s = gamma_s/(G H)")
-        H = _column("H", units._magnitude("H", H), positive=True)
+        H = _column("H", units.magnitude("H", H), positive=True)
         s = units.surface_number(meta["G"], meta["gamma_s"], H)
     s = _column("s", s, positive=True)
     if H is None and meta.get("G") is not None and meta.get("gamma_s") is not None:
@@ -426,7 +430,7 @@ def make_beta_data(beta, *, s=None, H=None, beta_err=None, theta_s=None, gamma=N
                     I_m=meta.get("I_m"), n=meta.get("n"), thickness_unit=thickness_unit)
 
 
-_SI_WRITE = {"G": "Pa", "gamma_s": "N/m", "gamma": "N/m", "theta_s": "deg"}
+_SI_WRITE = MappingProxyType({"G": "Pa", "gamma_s": "N/m", "gamma": "N/m", "theta_s": "deg"})
 
 
 def _with_unit(key: str, value: float) -> str:

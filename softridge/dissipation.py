@@ -29,18 +29,18 @@ import dataclasses
 import functools
 import math
 import numbers
-import weakref
+from types import MappingProxyType
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .element import p2_values
-from .parameters import finite_number, is_complex, is_finite_real
-from .solution import RidgeSolution, _locate
-
-_GL2 = (np.array([0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0)]), np.array([0.5, 0.5]))
-_FAR = 8.0  # a pair of intervals is "far" when the gap exceeds this many interval lengths
+from .checks import is_complex, is_finite_real
+from .element import TRI_POINTS, p2_values, physical_p2_gradients
+from .kernel import as_kernel
+from .locate import locate
+from .solution import RidgeSolution
+from .solver_cache import resolve_cache
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,12 +69,31 @@ class Sampling:
 # Measured at (82.8°, s = 100, default mesh) against (12, 480): (4, 160) was off by 5e-3,
 # (6, 240) by 1.4e-3, (8, 240) by < 1e-4 — the lines (Simpson in ln depth, across element
 # rows where the recovered metric has kinks) converge slowly for thin layers.
-SAMPLINGS = {
+SAMPLINGS = MappingProxyType({
     "coarse": Sampling(2, 100),
     "default": Sampling(8, 240),
     "fine": Sampling(12, 360),
-}
+})
 TIP_STARTS = 4  # β with the tip law from the first line, and from 1, 2, 3 octaves deeper
+
+
+def sampling_for(resolution, sampling=None) -> Sampling:
+    """The sampling asked for, else the preset named like the mesh resolution (a custom
+    `Resolution` or name: "default").
+
+    Parameters
+    ----------
+    resolution : str or Resolution
+    sampling : Sampling or str, optional
+
+    Returns
+    -------
+    Sampling
+    """
+    if sampling is not None:
+        return get_sampling(sampling)
+    name = getattr(resolution, "name", resolution)
+    return SAMPLINGS[name] if name in SAMPLINGS else SAMPLINGS["default"]
 
 
 def get_sampling(sampling) -> Sampling:
@@ -83,14 +102,6 @@ def get_sampling(sampling) -> Sampling:
     if not (isinstance(sampling, str) and sampling in SAMPLINGS):
         raise ValueError(f"sampling must be one of {tuple(SAMPLINGS)}, got {sampling!r}")
     return SAMPLINGS[sampling]
-
-
-def validate_n(n, allow_zero: bool = False) -> float:
-    x = finite_number("n (Chasset–Thirion exponent)", n)
-    if not ((0.0 <= x < 1.0) if allow_zero else (0.0 < x < 1.0)):
-        rng = "[0, 1) (n = 0: elastic power density only)" if allow_zero else "the open interval (0, 1)"
-        raise ValueError(f"n must lie in {rng}, got {n!r}")
-    return x
 
 
 DEPTH_RANGE = (1e-12, 1.0)  # line depths d = 1 − Y that dissipation_fields samples, units of H
@@ -162,25 +173,17 @@ def _patch_basis(z: np.ndarray, degree: int) -> np.ndarray:
     return np.stack(cols, axis=-1)
 
 
-_RECOVERIES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
-
-
-def recovery(mesh) -> Recovery:
-    """The patch recovery of ``mesh``, built once per mesh (meshes are immutable)."""
-    if mesh not in _RECOVERIES:
-        _RECOVERIES[mesh] = _build_recovery(mesh)
-    return _RECOVERIES[mesh]
+def recovery(mesh, cache=None) -> Recovery:
+    """The patch recovery of ``mesh``, built once per mesh and kept in ``cache``."""
+    return resolve_cache(cache).get("recovery", mesh, lambda: _build_recovery(mesh))
 
 
 def _build_recovery(mesh) -> Recovery:
-    from .element import TRI_POINTS, p2_gradients
-
     el, nodes, nv = mesh.elements, mesh.nodes, mesh.n_vertices
     nq = TRI_POINTS.shape[0]
-    v = nodes[el[:, :3]]
-    J = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]], axis=-1)  # (ne, 2, 2)
-    grads = np.einsum("qak,ekd->eqad", p2_gradients(TRI_POINTS), np.linalg.inv(J))  # (ne, nq, 6, 2)
-    points = v[:, 0][:, None, :] + np.einsum("qk,edk->eqd", TRI_POINTS, J)  # (ne, nq, 2)
+    origin, J = mesh.affine()  # (ne, 2), (ne, 2, 2)
+    grads = physical_p2_gradients(J, TRI_POINTS)  # (ne, nq, 6, 2)
+    points = origin[:, None, :] + np.einsum("qk,edk->eqd", TRI_POINTS, J)  # (ne, nq, 2)
     # the patch of every vertex: the elements that share it, grouped by patch size
     vertex_of = el[:, :3].ravel()
     by_vertex = np.repeat(np.arange(el.shape[0]), 3)[np.argsort(vertex_of, kind="stable")]
@@ -215,10 +218,24 @@ def _build_recovery(mesh) -> Recovery:
                     jnp.asarray(np.concatenate(weights)), mesh.n_nodes)
 
 
-def line_sampling(solution, sampling="default", depths=None) -> LineSampling:
-    """Sample lines for ``solution`` (a RidgeSolution, or the Mesh its fields live on);
-    ``depths`` overrides the line depths (then the Y weights are meaningless and only
-    fields, not β, should be taken)."""
+def line_sampling(solution, sampling="default", depths=None, cache=None) -> LineSampling:
+    """Sample lines for ``solution`` (a RidgeSolution, or the Mesh its fields live on).
+
+    Parameters
+    ----------
+    solution : RidgeSolution or Mesh
+    sampling : Sampling or str
+        A `Sampling` or the name of a preset in :data:`SAMPLINGS`.
+    depths : array, optional
+        Line depths d = 1 − Y overriding the preset's (then the Y weights are NaN: only
+        fields, not β, should be taken).
+    cache : SolverCache, optional
+        Where the mesh's point locator and patch recovery are kept.
+
+    Returns
+    -------
+    LineSampling
+    """
     smp = get_sampling(sampling)
     mesh = getattr(solution, "mesh", solution)
     W = mesh.width
@@ -244,29 +261,29 @@ def line_sampling(solution, sampling="default", depths=None) -> LineSampling:
     x0 = depths / 8.0
     j = np.arange(smp.points)[None, :] / (smp.points - 1)
     X = np.concatenate([np.zeros((depths.size, 1)), x0[:, None] * (W / x0[:, None]) ** j], axis=1)
-    nodes, values = _sample_elements(mesh, depths, X)
-    return LineSampling(depths, y_weights, X, nodes, values, recovery(mesh), d0, np.arange(TIP_STARTS) * m)
+    nodes, values = _sample_elements(mesh, depths, X, cache)
+    return LineSampling(depths, y_weights, X, nodes, values, recovery(mesh, cache), d0, np.arange(TIP_STARTS) * m)
 
 
-def _sample_elements(mesh, depths, X):
+def _sample_elements(mesh, depths, X, cache=None):
     """(P2 nodes of the element holding each sample, shape functions there)."""
     W = mesh.width
     # keep samples strictly inside the domain (point location on its boundary is ambiguous)
     Xc = np.clip(X, 1e-14 * W, W * (1.0 - 1e-12))
     Yc = np.clip(1.0 - depths, 1e-12, 1.0 - 1e-15)
     pts = np.stack([Xc.ravel(), np.repeat(Yc, X.shape[1])], axis=1)
-    tri, local = _locate(mesh, pts)
+    tri, local = locate(mesh, pts, cache)
     return mesh.elements[tri], p2_values(local)
 
 
-def resample(ls: LineSampling, mesh) -> LineSampling:
+def resample(ls: LineSampling, mesh, cache=None) -> LineSampling:
     """The same lines and points on another mesh of the same domain (e.g. the previous
     refinement level): β of two meshes' fields on one quadrature isolates their
     discretisation difference from the sampling error."""
     if not math.isclose(mesh.width, float(ls.X[0, -1]), rel_tol=1e-12):
         raise ValueError(f"resample needs a mesh of the same width ({ls.X[0, -1]:g}), got {mesh.width:g}")
-    nodes, values = _sample_elements(mesh, ls.depths, ls.X)
-    return dataclasses.replace(ls, nodes=nodes, values=values, recovery=recovery(mesh))
+    nodes, values = _sample_elements(mesh, ls.depths, ls.X, cache)
+    return dataclasses.replace(ls, nodes=nodes, values=values, recovery=recovery(mesh, cache))
 
 
 def metric_on_lines(u, ls: LineSampling):
@@ -298,63 +315,22 @@ def _components(C):
 _CONTRACT = jnp.array([1.0, 1.0, 2.0])
 
 
-def _k1(xi, n):
-    """∫₀^ξ t^{−n} dt for ξ > 0, else 0."""
-    pos = xi > 0.0
-    x = jnp.where(pos, xi, 1.0)
-    return jnp.where(pos, x ** (1.0 - n) / (1.0 - n), 0.0)
-
-
-def _k2(xi, n):
-    """∫₀^ξ ∫₀^t τ^{−n} dτ dt for ξ > 0, else 0."""
-    pos = xi > 0.0
-    x = jnp.where(pos, xi, 1.0)
-    return jnp.where(pos, x ** (2.0 - n) / ((1.0 - n) * (2.0 - n)), 0.0)
-
-
-def _kernel(xi, n):
-    x = jnp.where(xi > 0.0, xi, 1.0)
-    return jnp.where(xi > 0.0, x ** (-n), 0.0)
-
-
-def _pair_weights(x, n):
-    """Ŵ[m, m'] = ∫_{I_m} ∫_{I_m'} [X̃ > X] (X̃ − X)^{−n} dX̃ dX / (|I_m| |I_m'|) for the
-    intervals I_m = [x_m, x_{m+1}] of one line (exact; Gauss 2×2 for far pairs)."""
-    a, b = x[:-1], x[1:]
-    dx = b - a
-    # the four corners of every pair of intervals are node pairs: one table of k₂
-    K2 = _k2(x[None, :] - x[:, None], n)  # K2[p, q] = k₂(x_q − x_p)
-    exact = K2[:-1, 1:] - K2[1:, 1:] - K2[:-1, :-1] + K2[1:, :-1]
-    gap = a[None, :] - b[:, None]
-    far = gap > _FAR * jnp.maximum(dx[:, None], dx[None, :])
-    t, w = _GL2
-    xg = a[:, None] + dx[:, None] * t[None, :]  # (m, 2) Gauss points of every interval
-    diff = xg[None, :, None, :] - xg[:, None, :, None]  # (m, m', 2, 2): X̃ − X
-    gauss = jnp.einsum("p,q,abpq->ab", w, w, _kernel(jnp.where(far[..., None, None], diff, 1.0), n))
-    return jnp.where(far, gauss, exact / (dx[:, None] * dx[None, :]))
-
-
-def _line_integrals(x, C, Cinv, n):
-    """∫ dX ∫_{X̃>X} dX̃ 𝒢_ij′(X) 𝒢^{ij}′(X̃) (X̃ − X)^{−n} on one line, for each of k
+def _line_integrals(x, C, Cinv, kernel):
+    """∫ dX ∫_{X̃>X} dX̃ 𝒢_ij′(X) 𝒢^{ij}′(X̃) k(X̃ − X) on one line, for each of k
     fields (C: (k, P, 2, 2)); the pair weights, the costly part, are formed once."""
     dC = jnp.diff(_components(C), axis=1) * _CONTRACT
     dB = jnp.diff(_components(Cinv), axis=1)
-    return jnp.einsum("fmc,mk,fkc->f", dC, _pair_weights(x, n), dB)
+    return jnp.einsum("fmc,mk,fkc->f", dC, kernel.pair_weights(x), dB)
 
 
-def prefactor(s, gamma_ratio, n):
-    """−½ (γ_s/γ) s^{n−1} / Γ(1−n) of eqs. localwork_nondim and beta_num."""
-    return -0.5 / gamma_ratio * s ** (n - 1.0) / jnp.exp(jax.lax.lgamma(1.0 - n))
-
-
-def _beta_from_metric(X, C, Cinv, depths, y_weights, tip_lines, s, gamma_ratio, n):
+def _beta_from_metric(X, C, Cinv, depths, y_weights, tip_lines, s, gamma_ratio, kernel):
     """β of k fields at once: X (L, P), C and Cinv (k, L, P, 2, 2)."""
-    lines = jax.lax.map(lambda args: _line_integrals(*args, n),
+    lines = jax.lax.map(lambda args: _line_integrals(*args, kernel),
                         (X, jnp.moveaxis(C, 0, 1), jnp.moveaxis(Cinv, 0, 1))).T  # (k, L)
-    # Above the first line of each rule the line integral follows the tip law ∝ d^{−n}
-    # (eq. epsilonasymptotic integrated along a line); B[:, i] starts i octaves deep.
-    top = lines[:, tip_lines] * depths[tip_lines] / (1.0 - n)
-    B = prefactor(s, gamma_ratio, n) * (lines @ y_weights.T + top)
+    # Above the first line of each rule the line integral follows the kernel's tip law
+    # (eq. 22, epsilonasymptotic, integrated along a line); B[:, i] starts i octaves deep.
+    top = kernel.above(lines[:, tip_lines], depths[tip_lines])
+    B = kernel.prefactor(s, gamma_ratio) * (lines @ y_weights.T + top)
     beta, tip_error = jax.vmap(_tip_extrapolation)(B)
     return beta, tip_error, B, lines
 
@@ -381,19 +357,20 @@ def _tip_extrapolation(B):
     return beta, error
 
 
-def beta_from_displacement(u, ls: LineSampling, s, gamma_ratio, n):
-    """β of eq. beta_num for nodal displacements u (JAX-differentiable in u, s, γ/γ_s, n)."""
-    return beta_parts(u, ls, s, gamma_ratio, n)[0]
+def beta_from_displacement(u, ls: LineSampling, s, gamma_ratio, kernel):
+    """β of eq. (21) (beta_num) for nodal displacements u (JAX-differentiable in u, s,
+    γ/γ_s and the kernel's parameters). ``kernel``: a `PowerLaw` or the exponent n."""
+    return beta_parts(u, ls, s, gamma_ratio, kernel)[0]
 
 
-def beta_parts(u, ls: LineSampling, s, gamma_ratio, n):
+def beta_parts(u, ls: LineSampling, s, gamma_ratio, kernel):
     """(β, uncertainty of its tip extrapolation, β with the tip law from 0…3 octaves
     below the first line, the line integrals) of one displacement field."""
-    return tuple(x[0] for x in beta_parts_of_fields(jnp.asarray(u)[None], ls, s, gamma_ratio, n))
+    return tuple(x[0] for x in beta_parts_of_fields(jnp.asarray(u)[None], ls, s, gamma_ratio, kernel))
 
 
 @jax.jit
-def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, n):
+def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel):
     """`beta_parts` of several displacement fields, each with the LineSampling of the same
     lines on its own mesh (`resample`): one set of pair weights serves all of them."""
     metrics = [metric_on_lines(u, ls) for u, ls in zip(fields, samplings, strict=True)]
@@ -401,17 +378,17 @@ def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, n):
     Cinv = jnp.stack([m[2] for m in metrics])
     first = samplings[0]
     return _beta_from_metric(metrics[0][0], C, Cinv, jnp.asarray(first.depths), jnp.asarray(first.y_weights),
-                             jnp.asarray(first.tip_lines), s, gamma_ratio, n)
+                             jnp.asarray(first.tip_lines), s, gamma_ratio, as_kernel(kernel))
 
 
 @jax.jit
-def beta_parts_of_fields(us, ls: LineSampling, s, gamma_ratio, n):
+def beta_parts_of_fields(us, ls: LineSampling, s, gamma_ratio, kernel):
     """`beta_parts` of k displacement fields us (k, n_nodes, 2) on the same sampling:
     the pair weights of each line are shared (a solution and its coarser-level field
     for the mesh error cost little more than one) — jitted once per mesh size and k."""
     X, C, Cinv = jax.vmap(metric_on_lines, in_axes=(0, None))(us, ls)
     return _beta_from_metric(X[0], C, Cinv, jnp.asarray(ls.depths), jnp.asarray(ls.y_weights),
-                             jnp.asarray(ls.tip_lines), s, gamma_ratio, n)
+                             jnp.asarray(ls.tip_lines), s, gamma_ratio, as_kernel(kernel))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -427,18 +404,10 @@ class DissipationFields:
 
 
 @jax.jit
-def _fields_on_line(x, C, Cinv, n):
+def _fields_on_line(x, C, Cinv, kernel):
     """S^{ij} at the samples, then α, D𝒲/Dt, ε (without the prefactor)."""
     b = jnp.diff(_components(Cinv), axis=0) / jnp.diff(x)[:, None]  # 𝒢^{ij}′ per interval
-    a, bb = x[:-1], x[1:]
-    Xj = x[:, None]
-    dx = bb - a
-    exact = _k1(bb[None, :] - Xj, n) - _k1(a[None, :] - Xj, n)
-    t, w = _GL2
-    far = (a[None, :] - Xj) > _FAR * dx[None, :]
-    pts = a[None, :, None] + dx[None, :, None] * t[None, None, :] - Xj[:, :, None]
-    gauss = dx[None, :] * jnp.einsum("q,jmq->jm", w, _kernel(jnp.where(far[..., None], pts, 1.0), n))
-    S = jnp.where(far, gauss, exact) @ b  # (P, 3)
+    S = kernel.point_weights(x) @ b  # (P, 3)
     G = _components(C) * _CONTRACT
     # 𝒢′ and S′ at samples: centred differences on the (non-uniform) samples
     dG = jnp.gradient(G, x, axis=0)
@@ -449,22 +418,49 @@ def _fields_on_line(x, C, Cinv, n):
     return alpha, work, eps
 
 
-def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="default") -> DissipationFields:
-    """α, D𝒲/Dt, ε on lines at ``depths`` (d = 1 − Y; default: the β sampling lines)."""
+def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="default", cache=None) -> DissipationFields:
+    """α, D𝒲/Dt and ε (eqs. 19, 12, 14) on sample lines of a static solution.
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+    n : float or PowerLaw
+        Chasset–Thirion exponent in [0, 1) (n = 0: the elastic power density).
+    depths : array, optional
+        Line depths d = 1 − Y in units of H (default: the β sampling lines).
+    sampling : Sampling or str
+        The sampling preset (points per line).
+    cache : SolverCache, optional
+
+    Returns
+    -------
+    DissipationFields
+        In the units of α (eq. 19, alpha_def).
+
+    Raises
+    ------
+    TypeError, ValueError
+        For a non-solution, n out of range or depths outside (0, 1].
+
+    Example
+    -------
+    >>> fields = dissipation_fields(sol, 0.25)                      # doctest: +SKIP
+    >>> fields.dissipation_density.min() >= -1e-6                   # doctest: +SKIP
+    """
     if not isinstance(solution, RidgeSolution):
         raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
-    n = validate_n(n, allow_zero=True)
+    kernel = as_kernel(n, allow_zero=True)
     if depths is not None:
         depths = _validate_depths(depths)
-    ls = line_sampling(solution, sampling, depths)
+    ls = line_sampling(solution, sampling, depths, cache)
     X, C, Cinv = metric_on_lines(solution.displacement, ls)
-    alpha, work, eps = jax.vmap(_fields_on_line, in_axes=(0, 0, 0, None))(X, C, Cinv, n)
-    pref = float(prefactor(solution.s, solution.parameters.gamma_ratio, n))
+    alpha, work, eps = jax.vmap(_fields_on_line, in_axes=(0, 0, 0, None))(X, C, Cinv, kernel)
+    pref = float(kernel.prefactor(solution.s, solution.scene.gamma_ratio))
     return DissipationFields(
         X=np.asarray(X),
         Y=1.0 - ls.depths,
         power_density=pref * np.asarray(alpha),
         stored_energy_rate=pref * np.asarray(work),
         dissipation_density=-pref * np.asarray(eps),
-        n=n,
+        n=float(kernel.n),
     )

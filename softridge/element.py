@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .frozen import readonly
+
 # Dunavant degree-4 rule (6 interior points, positive weights). The Neo-Hookean
 # integrand tr(FᵀF) − p(det F − 1) is a polynomial of degree 3 on a P2/P1 element,
 # so this rule integrates the energy, its gradient and its Hessian exactly.
@@ -23,6 +25,7 @@ TRI_WEIGHTS = 0.5 * np.array([_WA, _WA, _WA, _WB, _WB, _WB])  # sum = reference 
 _gl_x, _gl_w = np.polynomial.legendre.leggauss(5)
 EDGE_POINTS = 0.5 * (_gl_x + 1.0)
 EDGE_WEIGHTS = 0.5 * _gl_w
+readonly(TRI_POINTS, TRI_WEIGHTS, EDGE_POINTS, EDGE_WEIGHTS, _gl_x, _gl_w)
 
 
 def barycentric(points: np.ndarray) -> np.ndarray:
@@ -66,3 +69,15 @@ def edge_p2_values(t: np.ndarray) -> np.ndarray:
 def edge_p2_derivatives(t: np.ndarray) -> np.ndarray:
     """d/dt of :func:`edge_p2_values`: (…, 3)."""
     return np.stack([4 * t - 3, 4 * t - 1, 4 - 8 * t], axis=-1)
+
+
+
+def physical_p2_gradients(J: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """∂N_a/∂X of the P2 shape functions at the same reference ``points`` (nq, 2) of
+    every affine triangle with Jacobian J (ne, 2, 2): (ne, nq, 6, 2)."""
+    return np.einsum("qak,ekd->eqad", p2_gradients(points), np.linalg.inv(J))
+
+
+def physical_p2_gradients_at(J: np.ndarray, local: np.ndarray) -> np.ndarray:
+    """∂N_a/∂X at one reference point per triangle: J (P, 2, 2), local (P, 2) → (P, 6, 2)."""
+    return np.einsum("pak,pkd->pad", p2_gradients(local), np.linalg.inv(J))

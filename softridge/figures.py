@@ -5,7 +5,8 @@ not part of the installed package): ``examples/fig_<label>.py`` for the figure
 ``fig:<label>`` of the paper. Each has ``main(out, quick, cache_dir, ...)`` that writes
 ``<out>/<label>.png``, ``.pdf`` and ``.json`` and returns its key numbers.
 
-* :data:`FIGURES` — figure label → example file, in the paper's order;
+* :func:`registry` — figure label → example file (each file declares its figure), in the
+  paper's order (:data:`PAPER_FIGURES`);
 * :func:`run_figures` — run them (one shared cache of solves), time each, write
   ``<out>/figures.json``; :func:`main` is the command ``softridge figures``;
 * helpers the examples share: :func:`quick_default`, :func:`cli` (argparse from
@@ -27,28 +28,17 @@ import time
 import types
 import typing
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 
-FIGURES = {
-    "schematic": "fig_schematic.py",
-    "beta_lec_exp": "fig_beta_lec_exp.py",
-    "profiles": "fig_profiles.py",
-    "hr": "fig_hr.py",
-    "dissipation": "fig_dissipation.py",
-    "dissipation2": "fig_dissipation2.py",
-    "asymptotics": "fig_asymptotics.py",
-    "beta_lec_n": "fig_beta_lec_n.py",
-    "beta_min": "fig_beta_min.py",
-    "beta_lec": "fig_beta_lec.py",
-    "hr_gent": "fig_hr_gent.py",
-    "beta_gent": "fig_beta_gent.py",
-}
-USER_EXAMPLES = {
-    "getting_started": "getting_started.py",
-    "gradients": "gradients.py",
-    "fitting": "fitting.py",
-}
+from . import plotting
+
+# The paper's computed figures (fig:sketch is a drawing), in the paper's order. Which file
+# draws a figure is declared by the file itself (``FIGURE = "<label>"``, user examples
+# ``EXAMPLE = "<name>"``): the registry is read from the examples folder, not kept here.
+PAPER_FIGURES = ("beta_lec_exp", "schematic", "profiles", "hr", "dissipation", "dissipation2", "asymptotics",
+                 "beta_lec_n", "beta_min", "beta_lec", "hr_gent", "beta_gent")
 EXAMPLES_ENV = "SOFTRIDGE_EXAMPLES"  # overrides where the examples folder is
 QUICK_ENV = "SOFTRIDGE_QUICK"
 
@@ -77,27 +67,66 @@ def resolution(quick: bool) -> str:
 
 
 def gamma_ratio(theta_s):
-    """γ/γ_s = 2 cos(θ_S/2) (eq. theta_s), θ_S in degrees."""
-    return 2.0 * np.cos(np.deg2rad(np.asarray(theta_s, float)) / 2.0)
+    """γ/γ_s = 2 cos(θ_S/2) (eq. 3), θ_S in degrees (`softridge.scene.surface_energy_ratio`)."""
+    from .scene import surface_energy_ratio
+
+    return surface_energy_ratio(np.asarray(theta_s, float))
 
 
 # --------------------------------------------------------------------------- locating and running examples
-def examples_dir() -> Path:
-    """The repository's ``examples/`` folder (or ``$SOFTRIDGE_EXAMPLES``)."""
+def examples_dir(folder=None) -> Path:
+    """The folder of example scripts: ``folder``, else ``$SOFTRIDGE_EXAMPLES``, else
+    ``./examples``, else the source checkout's ``examples/``.
+
+    Raises
+    ------
+    FileNotFoundError
+        When none of them holds a script declaring a paper figure.
+    """
     env = os.environ.get(EXAMPLES_ENV)
-    folder = Path(env) if env else Path(__file__).resolve().parents[1] / "examples"
-    if not (folder / FIGURES["schematic"]).is_file():
-        raise FileNotFoundError(
-            f"softridge figures: the example scripts were not found in {folder} (looked for "
-            f"{FIGURES['schematic']}). They are not installed with the package: run from a source checkout "
-            f"(pip install -e .) or set {EXAMPLES_ENV}=/path/to/softridge/examples.")
-    return folder
+    candidates = [Path(folder)] if folder is not None else [Path(env)] if env else [
+        Path.cwd() / "examples", Path(__file__).resolve().parents[1] / "examples"]
+    for c in candidates:
+        if _declarations(c, "FIGURE"):
+            return c
+    raise FileNotFoundError(
+        f"softridge figures: no example scripts declaring FIGURE = '<label>' in {', '.join(map(str, candidates))}. "
+        f"They are not installed with the package: run from a source checkout or set "
+        f"{EXAMPLES_ENV}=/path/to/softridge/examples.")
 
 
-def load_example(name: str) -> types.ModuleType:
-    """Import an example file (a figure label, a user example name, or a file name) by path."""
-    file = FIGURES.get(name) or USER_EXAMPLES.get(name) or name
-    path = examples_dir() / file
+def _declarations(folder: Path, key: str) -> dict:
+    """{value: path} of the scripts in ``folder`` with a module-level ``key = "value"``
+    (read from the source, nothing is imported)."""
+    import ast
+
+    found = {}
+    for path in sorted(Path(folder).glob("*.py")) if Path(folder).is_dir() else []:
+        try:
+            tree = ast.parse(path.read_text(encoding="utf-8"))
+        except (SyntaxError, UnicodeDecodeError, OSError):
+            continue
+        for node in tree.body:
+            if (isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name)
+                    and node.targets[0].id == key and isinstance(node.value, ast.Constant)):
+                found[str(node.value.value)] = path
+    return found
+
+
+def registry(folder=None) -> MappingProxyType:
+    """Figure label → script, in the paper's order, as the example files declare them."""
+    found = _declarations(examples_dir(folder), "FIGURE")
+    return MappingProxyType({k: found[k] for k in PAPER_FIGURES if k in found})
+
+
+def user_examples(folder=None) -> MappingProxyType:
+    """Example name → script of the examples that are not paper figures (``EXAMPLE = "<name>"``)."""
+    return MappingProxyType(_declarations(examples_dir(folder), "EXAMPLE"))
+
+
+def load_example(name: str, folder=None) -> types.ModuleType:
+    """Import an example (a figure label, a user example name, or a file name) by path."""
+    path = registry(folder).get(name) or user_examples(folder).get(name) or examples_dir(folder) / name
     if not path.is_file():
         raise FileNotFoundError(f"softridge figures: no example {name!r} ({path} does not exist)")
     spec = importlib.util.spec_from_file_location(f"softridge_example_{path.stem}", path)
@@ -108,11 +137,11 @@ def load_example(name: str) -> types.ModuleType:
 
 def _select(only) -> list:
     if not only:
-        return list(FIGURES)
+        return list(registry())
     names = [only] if isinstance(only, str) else list(only)
-    unknown = [n for n in names if n not in FIGURES]
+    unknown = [n for n in names if n not in PAPER_FIGURES]
     if unknown:
-        raise ValueError(f"unknown figure(s) {unknown}; choose from {list(FIGURES)}")
+        raise ValueError(f"unknown figure(s) {unknown}; choose from {list(PAPER_FIGURES)}")
     return names
 
 
@@ -133,7 +162,8 @@ def run_figures(out, quick: bool = False, only=None, cache_dir=None) -> dict:
         target = out / name
         t0 = time.perf_counter()
         try:
-            numbers, status, error = module.main(out=target, quick=quick, cache_dir=cache), "ok", None
+            with plotting.style():
+                numbers, status, error = module.main(out=target, quick=quick, cache_dir=cache), "ok", None
         except Exception as err:  # one broken figure must not hide the others' results
             numbers, status, error = {}, "failed", f"{type(err).__name__}: {err}"
         seconds = time.perf_counter() - t0
@@ -157,7 +187,7 @@ def _merge(path: Path, rows: list, quick: bool) -> dict:
                 old = [r for r in previous.get("figures", []) if r["name"] not in {x["name"] for x in rows}]
         except (ValueError, KeyError, TypeError):
             old = []
-    order = {name: i for i, name in enumerate(FIGURES)}
+    order = {name: i for i, name in enumerate(PAPER_FIGURES)}
     figures = sorted(old + rows, key=lambda r: order.get(r["name"], len(order)))
     return {"quick": quick, "total_seconds": round(sum(r["seconds"] for r in figures), 2),
             "failed": [r["name"] for r in figures if r["status"] != "ok"], "figures": figures}
@@ -169,11 +199,14 @@ def main(argv=None) -> int:
     p.add_argument("--out", type=Path, default=Path("figures"), help="output folder (default: figures)")
     p.add_argument("--quick", action="store_true", default=quick_default(),
                    help=f"coarse resolution, few points (default from ${QUICK_ENV})")
-    p.add_argument("--only", nargs="+", metavar="NAME", choices=list(FIGURES), help="run only these figures")
+    p.add_argument("--only", nargs="+", metavar="NAME", choices=list(PAPER_FIGURES), help="run only these figures")
     p.add_argument("--cache-dir", type=Path, default=None, help="shared cache of solves (default: OUT/cache)")
     args = p.parse_args(argv)
+    import matplotlib
+
     from . import enable_x64
 
+    matplotlib.use("Agg")  # the command writes files
     enable_x64()
     summary = run_figures(args.out, quick=args.quick, only=args.only, cache_dir=args.cache_dir)
     for r in summary["figures"]:
@@ -208,11 +241,11 @@ def jsonable(value):
 def save(fig, out, name: str, numbers: dict) -> dict:
     """Write ``<out>/<name>.png``, ``.pdf`` (the figure) and ``.json`` (``numbers``);
     returns what the JSON holds (plain Python values, NaN as None), files under "files"."""
-    from .plotting import _finish
+    from .plotting import save_figure
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    files = _finish(fig, out / f"{name}.png", pdf=True) + [out / f"{name}.json"]
+    files = save_figure(fig, out / f"{name}.png", pdf=True) + [out / f"{name}.json"]
     numbers = jsonable(dict(numbers) | {"files": [str(f) for f in files]})
     (out / f"{name}.json").write_text(json.dumps(numbers, indent=1, allow_nan=False))
     return numbers
@@ -226,44 +259,30 @@ def sweep_options(quick: bool, out, cache_dir=None, workers: int | None = None) 
             "workers": 1 if (quick and workers is None) else workers, "progress": not quick}
 
 
-_SOLUTIONS: dict = {}
-
-
 def ridge_solution(s: float, theta_s: float, *, resolution: str = "default", cache_dir=None,
                    model: str = "neo-hookean", I_m: float | None = None):
-    """One whole static solution (mesh and fields), memoised in this process. With
-    ``cache_dir`` it is the very entry of `softridge.sweep`'s cache, so figures that
-    draw fields (schematic, dissipation) share the solve with the curves over s."""
-    from .parameters import validate_parameters
-    from .ridge import solve_ridge
+    """One whole static solution (mesh and fields), kept in the default `SolverCache`.
+    With ``cache_dir`` it is the very entry of `softridge.sweep`'s cache, so figures
+    that draw fields (schematic, dissipation) share the solve with the curves over s."""
+    from .resolution import get_resolution
+    from .ridge import solution_for
+    from .scene import as_scene
+    from .solver_cache import default_cache
     from .sweep import cached_solution, sweep
 
-    params = validate_parameters(s, theta_s, model, I_m)
-    key = (params.s, params.theta_s, params.model, params.I_m, resolution, cache_dir and str(cache_dir))
-    if key in _SOLUTIONS:
-        return _SOLUTIONS[key]
+    scene = as_scene(s, theta_s, model=model, I_m=I_m)
+    key = (scene, get_resolution(resolution))
     if cache_dir is None:
-        sol = solve_ridge(s, theta_s, model=model, I_m=I_m, resolution=resolution)
-    else:
+        return solution_for(scene, resolution)[0]
+    sol = default_cache().get("solution", key)
+    if sol is None:
         sweep([s], [theta_s], model=model, I_m=None if I_m is None else [I_m], outputs=("ridge_height",),
               resolution=resolution, cache_dir=cache_dir, workers=1, progress=False)
         sol = cached_solution(s, theta_s, model, I_m, resolution, cache_dir=cache_dir)
         if sol is None:
-            raise RuntimeError(f"the sweep cache {cache_dir} holds no solution for {params}")
-    _SOLUTIONS[key] = sol
+            raise RuntimeError(f"the sweep cache {cache_dir} holds no solution for {scene}")
+        default_cache().put("solution", key, sol)
     return sol
-
-
-def thick_layer_ridge_height(s):
-    """The x ln x guide of Figs. hr and hr_gent: linear theory's thick-layer limit of
-    h_r γ_s/(γH) = (s/π) ∫₀^∞ K/(1 + sQ²K) dQ → (s/π)(½ ln(1/s) + c) as s → 0, i.e.
-    h_r ≈ (γ/2πG) ln(GH/γ_s) + const (two-dimensional elasticity); c from `linear`."""
-    from .linear import ridge_height
-
-    tiny = 1e-8
-    c = math.pi * float(ridge_height(tiny, 1.0)) / tiny - 0.5 * math.log(1.0 / tiny)
-    s = np.asarray(s, float)
-    return s / math.pi * (0.5 * np.log(1.0 / s) + c)
 
 
 def loglog_slope(x, y) -> float:
@@ -335,7 +354,12 @@ def cli(main, argv=None) -> dict:
                        help=f"default: {par.default!r}")
     args = p.parse_args([] if _in_notebook() else argv)
     kwargs = {k: (tuple(v) if isinstance(v, list) else v) for k, v in vars(args).items()}
-    numbers = main(**kwargs)
+    if not _in_notebook():
+        import matplotlib
+
+        matplotlib.use("Agg")  # a script writes files; a notebook keeps its inline backend
+    with plotting.style():
+        numbers = main(**kwargs)
     for k, v in numbers.items():
         if k != "files":
             print(f"{k}: {json.dumps(jsonable(v))}")

@@ -1,18 +1,20 @@
-"""`fit_beta`: fit n, I_m (and optionally the amplitude) to measured β against thickness.
+"""`fit_beta`: fit n, material parameters (and optionally an amplitude) to measured β(H).
 
-The model of data point i is A·β(s_i, θ_S, n[, I_m]) with β from the large-deformation
-solve (`softridge.beta_value`, exact gradients by implicit differentiation). The loss
-is ½ Σ r_i² with r_i = (A β_i − β_i^data)/σ_i when uncertainties σ_i are given, else
-r_i = ln(A β_i / β_i^data) (β spans decades across thicknesses). optax's L-BFGS
-minimises it in a bounded parametrisation: n = sigmoid(a) ∈ (0, 1), I_m = exp(b) > 0,
-A = exp(c) > 0.
+The model of data point i is A·β(s_i, θ_S, n; material) with β from the
+large-deformation solve. SciPy's `least_squares` (trust-region reflective, bounds, robust
+losses) minimises ½ Σ ρ(r_i²) with r_i = (A β_i − β_i^data)/σ_i when uncertainties σ_i
+are given, else r_i = ln(A β_i / β_i^data) (β spans decades across thicknesses). The
+Jacobian is exact: ∂β/∂n directly, ∂β/∂(material) by one adjoint solve per point
+(`softridge.sensitivity`). Positive parameters are fitted in log (I_m, A), n within
+bounds.
 
-Cost: each data point is solved cold once; later iterations change I_m only, and a
-changed I_m keeps the point's mesh, so it is a warm Newton re-solve of a few
-iterations; a change of n or A needs no solve at all.
+Cost: each data point is solved cold once; later evaluations change the material only,
+which keeps the point's mesh, so they are warm Newton re-solves of a few iterations
+(`ridge.solution_for`); a change of n or A needs no solve at all. The fit counts what it
+did and reports it.
 
-Standard errors come from the Gauss–Newton matrix JᵀJ at the optimum (J = ∂r/∂θ, exact),
-scaled by the residual variance when no σ are given.
+Standard errors, covariance and correlation come from the Gauss–Newton matrix JᵀJ at
+the optimum, scaled by the residual variance when no σ are given.
 """
 
 from __future__ import annotations
@@ -24,65 +26,108 @@ import sys
 import time
 from typing import Callable
 
-import jax
-import jax.numpy as jnp
 import numpy as np
 
-from . import differentiable
-from .dissipation import validate_n
-from .material import MODELS
-from .parameters import S_RANGE, is_complex, is_finite_real, validate_parameters
-from .resolution import get_resolution
+from .checks import is_complex, is_finite_real, validate_n
+from .differentiable import beta_value
+from .dissipation import line_sampling, sampling_for
+from .errors import SolverError
+from .frozen import FrozenDict, freeze
+from .materials import Material, as_material
+from .resolution import get_resolution, mesh_key
+from .ridge import solution_for
+from .scene import S_RANGE, Scene, check_theta
+from .sensitivity import beta_value_and_gradient
+from .solver_cache import resolve_cache
 
-FITTABLE = ("n", "I_m", "amplitude")
+LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
+METHODS = ("trf", "dogbox")
+N_BOUNDS = (1e-4, 1.0 - 1e-4)  # n strictly inside (0, 1)
 
 
 @dataclasses.dataclass(frozen=True)
 class FitResult:
-    """Estimates, standard errors, the loss history and the fitted curve."""
+    """Estimates with their uncertainties, the cost of the fit and the fitted curve.
 
-    estimates: dict  # name → value (fitted and fixed parameters)
-    standard_errors: dict  # name → standard error (fitted parameters only)
+    Attributes
+    ----------
+    estimates : mapping
+        name → value (fitted and fixed parameters: n, the material's, amplitude).
+    standard_errors : mapping
+        name → standard error of each fitted parameter.
+    covariance, correlation : ndarray
+        Of the fitted parameters, in the order of ``fitted``.
+    fitted : tuple of str
+    loss, loss_history : float, tuple
+        ½ Σ ρ(r²) at the optimum and after each evaluation.
+    evaluations, jacobians : int
+        Model evaluations (each: every data point) and Jacobians.
+    cold_solves, warm_solves : int
+        Static solves from rest and warm re-solves the fit caused.
+    status, message : int, str
+        SciPy's `least_squares` status and message; ``converged`` = status > 0.
+    """
+
+    estimates: FrozenDict
+    standard_errors: FrozenDict
+    covariance: np.ndarray
+    correlation: np.ndarray
     fitted: tuple
     loss: float
     loss_history: tuple
-    evaluations: int  # loss evaluations (each: every data point)
+    evaluations: int
+    jacobians: int
     cold_solves: int
     warm_solves: int
     iterations: int
     converged: bool
+    status: int
+    message: str
     wall_time: float
     s: np.ndarray
     beta_data: np.ndarray
     beta_err: np.ndarray | None
     beta_fit: np.ndarray  # the fitted model at the data points
     theta_s: float
-    model: str
+    material: Material
     resolution: str
+    robust_loss: str = "linear"
+
+    @property
+    def model(self) -> str:
+        """The fitted law's name."""
+        return self.material.name
 
     def summary(self) -> dict:
-        out = {k: self.estimates.get(k) for k in ("n", "I_m", "amplitude")}
-        out |= {f"{k}_err": self.standard_errors.get(k) for k in ("n", "I_m", "amplitude")}
+        """JSON-able numbers: estimates, ``<name>_err``, cost, status."""
+        names = ("n", *[k for k in self.estimates if k not in ("n", "amplitude")], "amplitude")
+        out = {k: self.estimates.get(k) for k in names}
+        out |= {f"{k}_err": self.standard_errors.get(k) for k in names}
         return out | {
             "fitted": list(self.fitted),
+            "correlation": np.asarray(self.correlation).tolist(),
             "loss": self.loss,
             "evaluations": self.evaluations,
+            "jacobians": self.jacobians,
             "cold_solves": self.cold_solves,
             "warm_solves": self.warm_solves,
             "iterations": self.iterations,
             "converged": self.converged,
+            "status": self.status,
+            "message": self.message,
             "wall_time_s": self.wall_time,
             "theta_s_deg": self.theta_s,
             "model": self.model,
             "resolution": self.resolution,
+            "robust_loss": self.robust_loss,
         }
 
-    def curve(self, s) -> np.ndarray:
+    def curve(self, s, cache=None) -> np.ndarray:
         """The fitted model A·β at other s (solves each new scene)."""
         e = self.estimates
-        return np.array([e["amplitude"] * float(differentiable.beta_value(
-            float(si), self.theta_s, e["n"], e["I_m"], model=self.model, resolution=self.resolution))
-            for si in np.atleast_1d(s)])
+        return np.array([e["amplitude"] * float(beta_value(float(si), self.theta_s, e["n"], self.material,
+                                                           resolution=self.resolution, cache=cache))
+                         for si in np.atleast_1d(s)])
 
 
 def synthetic_beta_data(s, theta_s, n, I_m=None, *, noise: float = 0.02, seed: int = 0,
@@ -90,14 +135,34 @@ def synthetic_beta_data(s, theta_s, n, I_m=None, *, noise: float = 0.02, seed: i
     """A synthetic data set made by the library itself: β(s) from the solver times
     (1 + noise·N(0, 1)) with a fixed seed, β_err = noise·β, labelled synthetic.
 
-    With G [Pa] and γ_s [N/m] the thicknesses H = γ_s/(G s) are stored too.
+    Parameters
+    ----------
+    s : array
+        γ_s/(GH) of the points.
+    theta_s, n : float
+        θ_S in degrees and the Chasset–Thirion exponent.
+    I_m : float, optional
+        Gent's I_m (else Neo-Hookean).
+    noise : float
+        Relative Gaussian noise.
+    seed : int
+    resolution : str
+    G, gamma_s : float, optional
+        With both, the thicknesses H = γ_s/(G s) [µm] are stored instead of s.
+
+    Returns
+    -------
+    BetaData
+
+    Example
+    -------
+    >>> data = synthetic_beta_data([1.0, 10.0], 120.0, 0.3, I_m=10.0)   # doctest: +SKIP
     """
     from .data import make_beta_data
 
     s = np.asarray(s, float)
-    model = "gent" if I_m is not None else "neo-hookean"
-    exact = np.array([float(differentiable.beta_value(float(si), theta_s, n, I_m, model=model,
-                                                      resolution=resolution)) for si in s])
+    model = as_material(I_m=I_m).name
+    exact = np.array([float(beta_value(float(si), theta_s, n, I_m=I_m, resolution=resolution)) for si in s])
     rng = np.random.default_rng(seed)
     beta = exact * (1.0 + noise * rng.standard_normal(s.size))
     notes = (f"SYNTHETIC data generated by softridge (not measured): beta from the {model} solver at "
@@ -133,8 +198,61 @@ def _data_arrays(data):
     return (*arrays, theta)
 
 
-def _sigmoid(x):
-    return 1.0 / (1.0 + jnp.exp(-x))
+class _Model:
+    """A·β at the data points and its exact Jacobian in the free parameters, counting
+    the solves it causes. Free coordinates: n as it is; positive parameters in log."""
+
+    def __init__(self, s, theta, material, fit, start, resolution, sampling, cache):
+        self.s, self.theta, self.material, self.fit = s, theta, material, fit
+        self.start, self.res, self.smp, self.cache = start, resolution, sampling, cache
+        self.counts = {"cold": 0, "warm": 0, "cached": 0}
+        # positive parameters (open bound 0: Gent's I_m, the amplitude) in log; others raw,
+        # within their ranges (Yeoh's c2 ≥ 0 may reach 0)
+        self.ranges = {"n": (*N_BOUNDS, True), "amplitude": (0.0, math.inf)} | dict(material.ranges)
+        self.log = {k: self.ranges.get(k, (-math.inf,))[0] == 0.0 and not (self.ranges[k][2:] or (False,))[0]
+                    for k in fit}
+
+    def physical(self, x) -> dict:
+        p = dict(self.start)
+        for i, k in enumerate(self.fit):
+            p[k] = math.exp(x[i]) if self.log[k] else float(x[i])
+        return p
+
+    def free(self, p) -> np.ndarray:
+        return np.array([math.log(p[k]) if self.log[k] else p[k] for k in self.fit])
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of the free coordinates (none for the log-transformed ones)."""
+        lo = [-np.inf if self.log[k] else self.ranges.get(k, (-np.inf, np.inf))[0] for k in self.fit]
+        hi = [np.inf if self.log[k] else self.ranges.get(k, (-np.inf, np.inf))[1] for k in self.fit]
+        return np.array(lo, float), np.array(hi, float)
+
+    def material_at(self, p) -> Material:
+        return dataclasses.replace(self.material, **{k: p[k] for k in self.material.parameters}).checked()
+
+    def evaluate(self, x, with_jacobian: bool):
+        """(A β_i, ∂(A β_i)/∂x) at the free parameters x."""
+        p = self.physical(x)
+        material = self.material_at(p)
+        values, jac = np.empty(self.s.size), np.zeros((self.s.size, len(self.fit)))
+        for i, si in enumerate(self.s):
+            scene = Scene(float(si), self.theta, material)
+            sol, how = solution_for(scene, self.res, self.cache)
+            self.counts[how] += 1
+            ls = self.cache.get("sampling", (mesh_key(scene, self.res), self.smp),
+                                lambda sol=sol: line_sampling(sol, self.smp, cache=self.cache))
+            if with_jacobian:
+                b, g = beta_value_and_gradient(sol, ls, p["n"], self.cache)
+                for j, k in enumerate(self.fit):
+                    d = b if k == "amplitude" else (g["n"] if k == "n" else g["material"].parameters[k])
+                    d *= p["amplitude"] if k != "amplitude" else 1.0
+                    jac[i, j] = d * (p[k] if self.log[k] else 1.0)
+            else:
+                from .dissipation import beta_from_displacement
+
+                b = float(beta_from_displacement(sol.displacement, ls, scene.s, scene.gamma_ratio, p["n"]))
+            values[i] = p["amplitude"] * b
+        return values, jac
 
 
 def fit_beta(
@@ -142,6 +260,7 @@ def fit_beta(
     fit=("n", "I_m"),
     *,
     theta_s: float | None = None,
+    material=None,
     model: str | None = None,
     n: float = 0.5,
     I_m: float | None = None,
@@ -149,212 +268,209 @@ def fit_beta(
     resolution: str = "default",
     max_iterations: int = 40,
     tol: float = 1e-6,
-    method: str = "levenberg-marquardt",
+    loss: str = "linear",
+    f_scale: float = 1.0,
+    method: str = "trf",
     progress: bool | Callable[[dict], None] = False,
+    cache=None,
 ) -> FitResult:
-    """Fit the parameters named in ``fit`` (from "n", "I_m", "amplitude") to ``data``.
+    """Fit the parameters named in ``fit`` to measured β against thickness.
 
-    ``data``: a `BetaData` (see `softridge.data.load_beta_data`) or a tuple
-    (s, β[, σ]). Parameters not fitted stay at the values given (n, I_m, amplitude
-    are also the starting values). ``model`` defaults to Gent when I_m is fitted or
-    given, else Neo-Hookean. ``progress=True`` prints one line per iteration to
-    stderr; a callable receives a dict per iteration instead.
+    Parameters
+    ----------
+    data : BetaData or tuple
+        A `BetaData` (`softridge.data.load_beta_data`) or (s, β[, σ]).
+    fit : sequence of str
+        From "n", "amplitude" and the material's parameters (Gent: "I_m").
+    theta_s : float, optional
+        θ_S in degrees (default: the data's).
+    material : Material or str, optional
+        The law (starting values of its fitted parameters); default Gent when I_m is
+        fitted or given, else the data file's model, else Neo-Hookean.
+    model, I_m : optional
+        Conveniences that build the material (I_m: start or fixed value, default 10).
+    n, amplitude : float
+        Starting (or fixed) values.
+    resolution : str
+        Mesh preset of the static solves.
+    max_iterations : int
+        The most model evaluations per free parameter (SciPy's ``max_nfev`` = this × (k + 1)).
+    tol : float
+        Relative tolerance on the loss and on the parameters (``ftol``, ``xtol``).
+    loss : {"linear", "soft_l1", "huber", "cauchy", "arctan"}
+        Robust loss ρ of `scipy.optimize.least_squares`; ``f_scale`` its soft margin.
+    method : {"trf", "dogbox"}
+        Trust-region variant (both take the bounds).
+    progress : bool or callable
+        True prints one line per evaluation to stderr; a callable receives a dict.
+    cache : SolverCache, optional
+        Where the solutions of the data points are kept (a second fit reuses them).
 
-    ``method``: "levenberg-marquardt" (default; exact Jacobians from the adjoint, a
-    handful of iterations — the right tool for a least-squares fit of 1–3 parameters)
-    or "lbfgs" (optax's L-BFGS with a zoom line search on the loss).
+    Returns
+    -------
+    FitResult
+
+    Raises
+    ------
+    ValueError
+        For bad data or options (naming them), before any solve.
+    SolverError
+        When a data point cannot be solved at the starting values.
+
+    Example
+    -------
+    >>> fit = fit_beta(load_beta_data("examples/data/synthetic_beta_gent.csv"))   # doctest: +SKIP
+    >>> fit.estimates["n"], fit.standard_errors["n"], fit.correlation              # doctest: +SKIP
     """
+    from scipy.optimize import least_squares
+
     t_start = time.perf_counter()
     s, beta_data, sigma, data_theta = _data_arrays(data)
     if isinstance(fit, str):
         fit = (fit,)
     if not isinstance(fit, (tuple, list)):
-        raise ValueError(f"fit: give a tuple of parameter names from {FITTABLE}, got {fit!r}")
+        raise ValueError(f"fit: give a tuple of parameter names, got {fit!r}")
     fit = tuple(fit)
-    for name in fit:
-        if not (isinstance(name, str) and name in FITTABLE):
-            raise ValueError(f"fit: unknown parameter {name!r}; choose from {FITTABLE}")
     if not fit:
         raise ValueError("fit: name at least one parameter to fit")
     if len(set(fit)) != len(fit):
         raise ValueError(f"fit: each parameter at most once, got {fit}")
-    if model is not None and not (isinstance(model, str) and model in MODELS):
-        raise ValueError(f"model must be one of {MODELS} or None, got {model!r}")
-    if model is None:
-        model = "gent" if ("I_m" in fit or I_m is not None) else "neo-hookean"
-    if model == "neo-hookean":
-        if "I_m" in fit or I_m is not None:
-            raise ValueError("fit: I_m is a parameter of the Gent model only; use model='gent' or drop it")
-    elif I_m is None:
-        I_m = 10.0  # starting value
+    if model is not None and not isinstance(model, str):
+        raise ValueError(f"model must be a string, got {model!r}")
+    if model is None and material is None:
+        model = getattr(data, "model", None)
+    if material is None and I_m is None and ("I_m" in fit and model in (None, "gent") or model == "gent"):
+        I_m = getattr(data, "I_m", None) or 10.0  # Gent's starting value: the data file's, else 10
+    mat = as_material(material, model=model, I_m=I_m)
+    fittable = ("n", *mat.parameters, "amplitude")
+    for name in fit:
+        if not (isinstance(name, str) and name in fittable):
+            raise ValueError(f"fit: unknown parameter {name!r} for the {mat.name} law; choose from {fittable}")
     theta = theta_s if theta_s is not None else data_theta
     if theta is None:
         raise ValueError("theta_s: give the solid angle (degrees) here or in the data file")
-    validate_parameters(1.0, theta, model, I_m)
+    theta = check_theta(theta)
     validate_n(n)
+    if not N_BOUNDS[0] <= n <= N_BOUNDS[1]:
+        raise ValueError(f"n: the fit's starting value must lie in [{N_BOUNDS[0]:g}, 1 − {N_BOUNDS[0]:g}], got {n!r}")
     if not (is_finite_real(amplitude) and amplitude > 0):
         raise ValueError(f"amplitude must be a finite real number > 0, got {amplitude!r}")
     if isinstance(max_iterations, bool) or not isinstance(max_iterations, numbers.Integral) or max_iterations < 1:
         raise ValueError(f"max_iterations must be an integer ≥ 1, got {max_iterations!r}")
-    if not (is_finite_real(tol) and tol >= 0):
-        raise ValueError(f"tol must be a finite real number ≥ 0, got {tol!r}")
-    if not (isinstance(method, str) and method in ("levenberg-marquardt", "lbfgs")):
-        raise ValueError(f"method must be 'levenberg-marquardt' or 'lbfgs', got {method!r}")
-    get_resolution(resolution)
+    if not (is_finite_real(tol) and np.finfo(float).eps < tol < 1.0):
+        raise ValueError(f"tol must be a real number in (machine epsilon, 1), got {tol!r}")
+    if not (isinstance(loss, str) and loss in LOSSES):
+        raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
+    if not (is_finite_real(f_scale) and f_scale > 0):
+        raise ValueError(f"f_scale must be a finite real number > 0, got {f_scale!r}")
+    if not (isinstance(method, str) and method in METHODS):
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    res = get_resolution(resolution)
+    smp = sampling_for(res)
     if s.ndim != 1 or s.size == 0 or s.shape != beta_data.shape:
         raise ValueError("data: s and beta must be 1-D arrays of the same, non-zero length")
-    if not (np.all(np.isfinite(s)) and np.all(s > 0)):
-        raise ValueError("data: every s = γ_s/(GH) must be finite and > 0")
-    if not np.all((s >= S_RANGE[0]) & (s <= S_RANGE[1])):
-        raise ValueError(f"data: every s = γ_s/(GH) must lie in the solver's range [{S_RANGE[0]:g}, {S_RANGE[1]:g}], "
-                         f"got {s[(s < S_RANGE[0]) | (s > S_RANGE[1])][0]:g}")
-    if not (np.all(np.isfinite(beta_data)) and np.all(beta_data > 0)):
-        raise ValueError("data: every beta must be finite and > 0")
+    bad = ~(np.isfinite(s) & (s >= S_RANGE[0]) & (s <= S_RANGE[1]))
+    if np.any(bad):
+        raise ValueError(f"data row {int(np.flatnonzero(bad)[0]) + 1}: s = γ_s/(GH) must be finite and lie in the "
+                         f"solver's range [{S_RANGE[0]:g}, {S_RANGE[1]:g}], got {s[bad][0]:g}")
+    bad = ~(np.isfinite(beta_data) & (beta_data > 0))
+    if np.any(bad):
+        raise ValueError(f"data row {int(np.flatnonzero(bad)[0]) + 1}: beta must be finite and > 0, "
+                         f"got {beta_data[bad][0]!r}")
     if sigma is not None and sigma.shape != s.shape:
         raise ValueError(f"data: beta_err has shape {sigma.shape} but s has {s.shape}")
-    if sigma is not None and not (np.all(np.isfinite(sigma)) and np.all(sigma > 0)):
-        raise ValueError("data: every beta_err must be finite and > 0")
+    if sigma is not None:
+        bad = ~(np.isfinite(sigma) & (sigma > 0))
+        if np.any(bad):
+            raise ValueError(f"data row {int(np.flatnonzero(bad)[0]) + 1}: beta_err must be finite and > 0, "
+                             f"got {sigma[bad][0]!r}")
     if len(fit) > s.size:
         raise ValueError(f"fit: {len(fit)} parameters from {s.size} data points is underdetermined")
 
-    start = {"n": float(n), "I_m": None if I_m is None else float(I_m), "amplitude": float(amplitude)}
-    to_free = {"n": lambda v: math.log(v / (1.0 - v)), "I_m": math.log, "amplitude": math.log}
-    x0 = jnp.array([to_free[k](start[k]) for k in fit])
+    cache = resolve_cache(cache)
+    start = {"n": float(n), **{k: float(v) for k, v in mat.parameters.items()}, "amplitude": float(amplitude)}
+    m = _Model(s, theta, mat, fit, start, res, smp, cache)
+    history, counts = [], {"evaluations": 0, "jacobians": 0}
+    memo = {}
 
-    def physical(x):
-        p = dict(start)
-        for i, k in enumerate(fit):
-            p[k] = _sigmoid(x[i]) if k == "n" else jnp.exp(x[i])
-        return p
+    def residuals(values):
+        return np.log(values / beta_data) if sigma is None else (values - beta_data) / sigma
 
-    def residuals(x):
-        p = physical(x)
-        model_beta = jnp.stack([
-            p["amplitude"] * differentiable.beta_value(float(si), theta, p["n"], p["I_m"], model=model,
-                                                       resolution=resolution)
-            for si in s
-        ])
-        if sigma is None:
-            return jnp.log(model_beta / beta_data)
-        return (model_beta - beta_data) / sigma
+    def fun(x):
+        key = tuple(x)
+        if key not in memo:
+            try:
+                values, jac = m.evaluate(x, with_jacobian=True)
+            except SolverError:  # a trial outside the range where the ridge exists: reject the step
+                if not history:
+                    raise
+                memo.clear()
+                return np.full(s.size, 1e3 * (1.0 + math.sqrt(2.0 * history[-1])))
+            counts["evaluations"] += 1
+            memo.clear()
+            r = residuals(values)
+            dr = jac / values[:, None] if sigma is None else jac / sigma[:, None]
+            memo[key] = (r, dr, values)
+            history.append(0.5 * float(r @ r))
+            _report(progress, {"evaluation": counts["evaluations"], "loss": history[-1],
+                               **{k: v for k, v in m.physical(x).items() if k in fit}})
+        return memo[key][0]
 
-    def loss(x):
-        r = residuals(x)
-        return 0.5 * jnp.dot(r, r)
+    def jac(x):
+        fun(x)
+        counts["jacobians"] += 1
+        return memo[tuple(x)][1]
 
-    stats0 = dict(differentiable.STATS)
-    if method == "levenberg-marquardt":
-        x, history, it, converged = _levenberg_marquardt(residuals, x0, max_iterations, tol, progress, physical, fit)
-    elif method == "lbfgs":
-        x, history, it, converged = _lbfgs(loss, x0, max_iterations, tol, progress, physical, fit)
-    else:
-        raise ValueError(f"method must be 'levenberg-marquardt' or 'lbfgs', got {method!r}")
-
-    # Gauss–Newton covariance in the free parameters, mapped to physical ones.
-    r, J = _residuals_and_jacobian(residuals, x)
+    x0 = m.free(start)
+    sol = least_squares(fun, x0, jac=jac, bounds=m.bounds(), method=method, loss=loss, f_scale=f_scale,
+                        ftol=tol, xtol=tol, gtol=tol, max_nfev=max_iterations * (len(fit) + 1))
+    r, J, values = memo.get(tuple(sol.x)) or (fun(sol.x), jac(sol.x), None)[:2] + (None,)
+    if values is None:
+        values = beta_data * np.exp(r) if sigma is None else beta_data + sigma * r
+    Jr = sol.jac  # with the robust loss applied: JᵀJ is the Gauss–Newton Hessian of the cost
     dof = s.size - len(fit)
-    scale = (float(r @ r) / dof if dof > 0 else float("nan")) if sigma is None else 1.0
+    scale = (2.0 * float(sol.cost) / dof if dof > 0 else float("nan")) if sigma is None else 1.0
     try:
-        cov_free = np.linalg.inv(J.T @ J) * scale
+        cov_free = np.linalg.inv(Jr.T @ Jr) * scale
     except np.linalg.LinAlgError:
         cov_free = np.full((len(fit), len(fit)), np.nan)
-    p = {k: (None if v is None else float(v)) for k, v in physical(x).items()}
-    dphys = np.array([p["n"] * (1.0 - p["n"]) if k == "n" else p[k] for k in fit])  # d(physical)/d(free)
+    p = m.physical(sol.x)
+    dphys = np.array([p[k] if m.log[k] else 1.0 for k in fit])  # d(physical)/d(free)
     cov = cov_free * np.outer(dphys, dphys)
-    errors = {k: float(math.sqrt(cov[i, i])) if cov[i, i] >= 0 else float("nan") for i, k in enumerate(fit)}
-    model_beta = beta_data * np.exp(r) if sigma is None else beta_data + sigma * r
-    stats = {k: differentiable.STATS[k] - stats0[k] for k in stats0}
+    se = np.sqrt(np.where(np.diag(cov) >= 0, np.diag(cov), np.nan))
+    corr = cov / np.outer(se, se)
+    estimates = {k: v for k, v in p.items()}
     return FitResult(
-        estimates=p,
-        standard_errors=errors,
+        estimates=freeze(estimates),
+        standard_errors=freeze({k: float(se[i]) for i, k in enumerate(fit)}),
+        covariance=cov,
+        correlation=corr,
         fitted=fit,
-        loss=float(0.5 * r @ r),
+        loss=float(sol.cost),
         loss_history=tuple(history),
-        evaluations=(stats["beta_evaluations"] + stats["gradient_evaluations"]) // s.size,
-        cold_solves=stats["cold_solves"],
-        warm_solves=stats["warm_solves"],
-        iterations=it,
-        converged=converged,
+        evaluations=counts["evaluations"],
+        jacobians=counts["jacobians"],
+        cold_solves=m.counts["cold"],
+        warm_solves=m.counts["warm"],
+        iterations=int(sol.nfev),
+        converged=bool(sol.status > 0),
+        status=int(sol.status),
+        message=str(sol.message),
         wall_time=time.perf_counter() - t_start,
         s=s,
         beta_data=beta_data,
         beta_err=sigma,
-        beta_fit=model_beta,
+        beta_fit=np.asarray(values),
         theta_s=float(theta),
-        model=model,
-        resolution=resolution,
+        material=m.material_at(p),
+        resolution=res.name,
+        robust_loss=loss,
     )
-
-
-def _residuals_and_jacobian(residuals, x):
-    """r(x) and J = ∂r/∂x from one forward pass (each scene: one solve, one adjoint)."""
-    r, vjp = jax.vjp(residuals, x)
-    J = jax.vmap(vjp)(jnp.eye(r.size))[0]
-    return np.asarray(r), np.asarray(J)
-
-
-def _levenberg_marquardt(residuals, x0, max_iterations, tol, progress, physical, fit):
-    """Levenberg–Marquardt with Marquardt's diagonal scaling; a trial whose solves fail
-    (NaN) or that does not lower the loss is rejected and the damping raised."""
-    x = x0
-    with differentiable.failures_as_nan():
-        r, J = _residuals_and_jacobian(residuals, x)
-    if not np.all(np.isfinite(r)):
-        raise ValueError("fit: the model cannot be evaluated at the starting values; choose other n, I_m")
-    mu, history, converged, it = 1e-3, [0.5 * float(r @ r)], False, 0
-    for it in range(1, max_iterations + 1):
-        g = J.T @ r
-        A = J.T @ J
-        _report(progress, {"iteration": it, "loss": history[-1], "grad_norm": float(np.linalg.norm(g)),
-                           "damping": mu, **{k: float(v) for k, v in physical(x).items() if k in fit}})
-        D = np.diag(np.maximum(np.diag(A), 1e-12 * max(np.trace(A), 1e-300)))
-        accepted = False
-        for _ in range(12):
-            step = np.linalg.solve(A + mu * D, -g)
-            with differentiable.failures_as_nan():
-                r_try, J_try = _residuals_and_jacobian(residuals, x + step)
-            loss_try = 0.5 * float(r_try @ r_try)
-            if np.isfinite(loss_try) and np.all(np.isfinite(J_try)) and loss_try < history[-1]:
-                accepted = True
-                break
-            mu *= 4.0
-        if not accepted:
-            break
-        decrease = history[-1] - loss_try
-        x, r, J = x + step, r_try, J_try
-        history.append(loss_try)
-        mu = max(mu / 3.0, 1e-9)
-        if decrease <= tol * max(history[-1], 1e-300) or float(np.abs(step).max()) <= 1e-8:
-            converged = True
-            break
-    return x, history, it, converged
-
-
-def _lbfgs(loss, x0, max_iterations, tol, progress, physical, fit):
-    import optax
-
-    opt = optax.lbfgs()
-    state = opt.init(x0)
-    value_and_grad = optax.value_and_grad_from_state(loss)
-    x, history, converged, it = x0, [], False, 0
-    for it in range(1, max_iterations + 1):
-        value, grad = value_and_grad(x, state=state)
-        history.append(float(value))
-        gnorm = float(jnp.linalg.norm(grad))
-        _report(progress, {"iteration": it, "loss": float(value), "grad_norm": gnorm,
-                           **{k: float(v) for k, v in physical(x).items() if k in fit}})
-        if gnorm <= tol * max(1.0, float(value)):
-            converged = True
-            break
-        with differentiable.failures_as_nan():
-            updates, state = opt.update(grad, state, x, value=value, grad=grad, value_fn=loss)
-        x = optax.apply_updates(x, updates)
-    return x, history, it, converged
 
 
 def _report(progress, row: dict) -> None:
     if callable(progress):
         progress(row)
     elif progress:
-        items = "  ".join(f"{k}={v:.6g}" for k, v in row.items() if k != "iteration")
-        print(f"fit iteration {row['iteration']:3d}  {items}", file=sys.stderr, flush=True)
+        items = "  ".join(f"{k}={v:.6g}" for k, v in row.items() if k != "evaluation")
+        print(f"fit evaluation {row['evaluation']:3d}  {items}", file=sys.stderr, flush=True)

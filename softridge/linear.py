@@ -25,7 +25,8 @@ import jax.numpy as jnp
 import numpy as np
 from numpy.polynomial import legendre as _leg
 
-from .checks import check_range, check_shapes
+from .checks import N_RANGE, check_range, check_shapes
+from .frozen import readonly
 
 _Q_TAIL = 50.0  # above this e^{-2Q} < 1e-43: K = 1/(2Q) to double precision
 _Q_LOW = 1e-7  # below this the integrand ~ Q²/3 contributes < 1e-21
@@ -90,11 +91,12 @@ def ridge_height(s, gamma_ratio):
 _B_LOW, _B_HIGH = 1e-10, 30.0
 _BQ, _BW = _log_grid(_B_LOW, _B_HIGH, 64, 10)
 _BLOGQ = np.log(_BQ)
+readonly(_Q, _W, _BQ, _BW, _BLOGQ)
 
 
 def beta_hat_inf(n, gamma_ratio):
     """Half-space limit of :func:`beta_hat`: β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2), n ∈ (0, 1)."""
-    check_range("n", n, 0.0, 1.0)
+    check_range("n", n, *N_RANGE)
     check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
     check_shapes(n=n, gamma_ratio=gamma_ratio)
     n, gamma_ratio = jnp.asarray(n, dtype=float), jnp.asarray(gamma_ratio, dtype=float)
@@ -125,7 +127,7 @@ def beta_hat(s, n, gamma_ratio):
     recompile. Range checks run only on concrete (non-traced) inputs.
     """
     check_range("s", s, *S_RANGE_BETA, hi_closed=True)
-    check_range("n", n, 0.0, 1.0)
+    check_range("n", n, *N_RANGE)
     check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
     check_shapes(s=s, n=n, gamma_ratio=gamma_ratio)
     s, n = jnp.broadcast_arrays(jnp.asarray(s, dtype=float), jnp.asarray(n, dtype=float))
@@ -167,6 +169,7 @@ def _filon_tables():
 
 
 _FC, _FH, _FQ, _FQM, _FINTERP, _FBC, _FBS = _filon_tables()
+readonly(_FC, _FH, _FQ, _FQM, _FINTERP, _FBC, _FBS)
 
 
 def _filon_fast(om, Dc, Ds):
@@ -221,3 +224,24 @@ def surface_profile(X, s, gamma_ratio):
     check_shapes(X=X, s=s, gamma_ratio=gamma_ratio)
     X, s = jnp.broadcast_arrays(jnp.abs(jnp.asarray(X, dtype=float)), jnp.asarray(s, dtype=float))
     return jnp.asarray(gamma_ratio, dtype=float) * _surface_profile(X, s)
+
+
+def thick_layer_ridge_height(s):
+    """The x ln x law of thick layers: linear theory's limit of h_r γ_s/(γH) =
+    (s/π) ∫₀^∞ K/(1 + sQ²K) dQ → (s/π)(½ ln(1/s) + c) as s → 0, i.e.
+    h_r ≈ (γ/2πG) ln(GH/γ_s) + const (two-dimensional elasticity); c from `ridge_height`.
+
+    Parameters
+    ----------
+    s : float or array
+        γ_s/(GH) (small).
+
+    Returns
+    -------
+    ndarray
+        h_r γ_s/(γ H) of the limit law.
+    """
+    tiny = 1e-8
+    c = math.pi * float(ridge_height(tiny, 1.0)) / tiny - 0.5 * math.log(1.0 / tiny)
+    s = np.asarray(s, float)
+    return s / math.pi * (0.5 * np.log(1.0 / s) + c)

@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from .element import p1_values, p2_values
+from .frozen import readonly
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -59,6 +60,13 @@ class Mesh:
     @property
     def n_elements(self) -> int:
         return self.elements.shape[0]
+
+    def affine(self, tri: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """First vertex (…, 2) and Jacobian ∂X/∂(ξ, η) (…, 2, 2) of the affine map of
+        each triangle (all, or those indexed by ``tri``)."""
+        el = self.elements[:, :3] if tri is None else self.elements[tri, :3]
+        v = self.nodes[el]
+        return v[..., 0, :], np.stack([v[..., 1, :] - v[..., 0, :], v[..., 2, :] - v[..., 0, :]], axis=-1)
 
     def element_sizes(self) -> np.ndarray:
         """Longest edge of each triangle."""
@@ -191,6 +199,7 @@ def _child_node_bary() -> np.ndarray:
 
 
 _CHILD_BARY = _child_node_bary()
+readonly(_CHILDREN, _PARENT_BARY, _CHILD_BARY)
 
 
 def refine(mesh: Mesh) -> Mesh:

@@ -14,9 +14,8 @@ import time
 from typing import Callable
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
-from .linsolve import Factorization
+from .linsolve import Factorization, polished_solve
 
 
 @dataclasses.dataclass(frozen=True)
@@ -140,19 +139,12 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
 def _krylov_step(problem, z, r, rnorm, factor, options, st):
     """GMRES on exact Hessian-vector products, preconditioned by an older factorisation."""
     t0 = time.perf_counter()
-    A = spla.LinearOperator((z.size, z.size), matvec=lambda v: problem.hvp(z, v), dtype=float)
-    count = [0]
-
-    def cb(_):
-        count[0] += 1
-
     # forcing term: loose far from the solution, tight near it (superlinear convergence)
     eta = min(1e-2, max(1e-12, rnorm / max(problem.force_scale, 1e-300)))
-    dz, info = spla.gmres(A, -r, M=factor.as_operator(), rtol=eta, atol=0.0, restart=options.krylov_maxiter,
-                          maxiter=1, callback=cb, callback_type="pr_norm")
-    st.krylov_iterations += count[0]
+    dz, ks = polished_solve(factor, lambda v: problem.hvp(z, v), -r, rtol=eta, restart=options.krylov_maxiter)
+    st.krylov_iterations += ks.iterations
     st.times["solve"] += time.perf_counter() - t0
-    if info != 0 or not np.all(np.isfinite(dz)):
+    if ks.info != 0 or not np.all(np.isfinite(dz)):
         return None
     return dz
 

@@ -10,8 +10,9 @@ diverging maps with their zero contour, and saving PNG + PDF in one call.
 from __future__ import annotations
 
 from pathlib import Path
+from types import MappingProxyType
 
-STYLE = {
+STYLE = MappingProxyType({
     "font.size": 9,
     "axes.labelsize": 10,
     "axes.titlesize": 9,
@@ -29,20 +30,26 @@ STYLE = {
     "font.family": "serif",
     "figure.dpi": 100,
     "savefig.dpi": 200,
-}
-_styled = False
+})
+
+
+def style():
+    """A context in which figures take the paper's style (the user's rcParams and
+    backend are left as they were outside it).
+
+    Example
+    -------
+    >>> with style():                                   # doctest: +SKIP
+    ...     fig, ax = subplots()
+    """
+    import matplotlib
+
+    return matplotlib.rc_context(STYLE)
 
 
 def _pyplot():
-    global _styled
-    import matplotlib
+    import matplotlib.pyplot as plt  # the backend is the caller's (scripts and the CLI choose Agg)
 
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    if not _styled:
-        matplotlib.rcParams.update(STYLE)
-        _styled = True
     return plt
 
 
@@ -53,7 +60,7 @@ def _axes(ax, size):
     return _pyplot().subplots(figsize=size, constrained_layout=True)
 
 
-def _finish(fig, path, pdf: bool = False) -> list:
+def save_figure(fig, path, pdf: bool = False) -> list:
     """Save and close a figure this module created (axes passed in are left to the caller).
 
     ``pdf=True`` writes a PDF next to the PNG (same stem). Returns the paths written."""
@@ -140,13 +147,12 @@ def diverging_map(ax, X, Y, Z, label=None, fig=None, decades: int = 3, cmap: str
 
 def ridge_height_guides(ax, s_min: float, s_max: float) -> None:
     """The guides of Figs. hr and hr_gent on axes of h_r γ_s/(γH) against s: the
-    thick-layer x ln x law of linear theory (blue, s ≤ 0.3; `figures.thick_layer_ridge_height`)
+    thick-layer x ln x law of linear theory (blue, s ≤ 0.3; `linear.thick_layer_ridge_height`)
     and a 1/4 slope triangle (eq. lin_ridgeheight) over the decade below ``s_max``,
     drawn under the linear-theory curve."""
     import numpy as np
 
-    from .figures import thick_layer_ridge_height
-    from .linear import ridge_height
+    from .linear import ridge_height, thick_layer_ridge_height
 
     x = np.geomspace(s_min, min(0.3, s_max), 40)
     ax.plot(x, thick_layer_ridge_height(x), "-", color="tab:blue", lw=2.2, alpha=0.6,
@@ -170,7 +176,7 @@ def plot_profile(solution, path=None, ax=None, mirror: bool = True):
     ax.set_ylabel(r"$(y - H)/H$")
     ax.set_title(rf"$h_r/H = {solution.ridge_height:.5g}$, tip angle ${solution.tip_angle:.2f}^\circ$", fontsize=10)
     ax.legend(frameon=False, fontsize=8)
-    _finish(fig, path)
+    save_figure(fig, path)
     return ax
 
 
@@ -194,5 +200,5 @@ def plot_fit(result, path=None, ax=None, compare=None):
     ax.set_ylabel(r"$\beta$")
     ax.set_title(rf"$\theta_S = {result.theta_s:g}^\circ$", fontsize=10)
     ax.legend(frameon=False, fontsize=8)
-    _finish(fig, path)
+    save_figure(fig, path)
     return ax

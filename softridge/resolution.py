@@ -11,16 +11,46 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+from types import MappingProxyType
 
 import numpy as np
 
-from .material import FORMULATIONS
+from .checks import is_finite_real
 from .mesh import Mesh, graded_mesh
-from .parameters import RidgeParameters, is_finite_real
+from .scene import Scene
 
 
 @dataclasses.dataclass(frozen=True)
 class Resolution:
+    """Mesh sizing of a scene: how finely every length scale is resolved.
+
+    Parameters
+    ----------
+    name : str
+    elements_per_arm : int
+        Base-mesh elements along each arm of a tip ring (≥ 1).
+    ring_ratio : float
+        Geometric ratio between successive rings (> 1).
+    column_growth : float
+        Width ratio of successive columns beyond X = 1 (> 1).
+    width_factor : float
+        Domain width W = width_factor · ridge width.
+    refinements : int
+        Red refinements after the base level (≥ 1 gives the error estimate).
+    tip_fraction : float
+        Smallest final tip element / min(s, 1), in (0, 1).
+
+    Raises
+    ------
+    ValueError
+        Naming the field out of range.
+
+    Example
+    -------
+    >>> Resolution("dense", 4, 2.0, 1.5, 16.0, 1).refinements
+    1
+    """
+
     name: str
     elements_per_arm: int  # base-mesh elements along each arm of a tip ring
     ring_ratio: float  # geometric ratio between successive rings
@@ -28,9 +58,6 @@ class Resolution:
     width_factor: float  # W = width_factor · ℓ
     refinements: int  # red refinements after the base level (≥ 1: error estimate)
     tip_fraction: float = 1e-4  # smallest element at the tip / min(s, 1), final level
-    # the discrete strain measure (material.FORMULATIONS): "isochoric" keeps Taylor–Hood's
-    # weak incompressibility honest on strongly sheared thin layers; "paper" is W as printed
-    formulation: str = "isochoric"
 
     def __post_init__(self):
         if not isinstance(self.name, str):
@@ -46,20 +73,19 @@ class Resolution:
             v = getattr(self, name)
             if not (is_finite_real(v) and lo < v < hi):
                 raise ValueError(f"{name} must be a finite real number in ({lo:g}, {hi:g}), got {v!r}")
-        if self.formulation not in FORMULATIONS:
-            raise ValueError(f"formulation must be one of {FORMULATIONS}, got {self.formulation!r}")
 
 
-PRESETS = {
+PRESETS = MappingProxyType({
     "coarse": Resolution("coarse", 2, 2.0, 1.5, 16.0, 1),
     "default": Resolution("default", 2, 2.0, 1.5, 16.0, 2),
     "fine": Resolution("fine", 2, 2.0, 1.5, 16.0, 3),
-}
+})
 RESOLUTIONS = tuple(PRESETS)
 TIP_SIZE_CAP = 1e-3  # largest final tip element, units of H (thin layers)
 
 
 def get_resolution(resolution) -> Resolution:
+    """A `Resolution`, or the preset of that name ("coarse", "default", "fine")."""
     if isinstance(resolution, Resolution):
         return resolution
     if not (isinstance(resolution, str) and resolution in PRESETS):
@@ -67,12 +93,12 @@ def get_resolution(resolution) -> Resolution:
     return PRESETS[resolution]
 
 
-def ridge_width(params: RidgeParameters) -> float:
+def ridge_width(scene: Scene) -> float:
     """Horizontal extent of the ridge in units of H (thin layers: ~ (s/3)^{1/4})."""
-    return max(1.0, (params.s / 3.0) ** 0.25) * max(1.0, params.gamma_ratio)
+    return max(1.0, (scene.s / 3.0) ** 0.25) * max(1.0, scene.gamma_ratio)
 
 
-def tip_element_size(params: RidgeParameters, res: Resolution) -> float:
+def tip_element_size(scene: Scene, res: Resolution) -> float:
     """Smallest element at the contact line on the final level, in units of H.
 
     The tip region is self-similar below the elastocapillary length γ_s/G = s H, so
@@ -80,30 +106,30 @@ def tip_element_size(params: RidgeParameters, res: Resolution) -> float:
     rings change h_r by < 1e-5 there (s = 300: 9e-6 between 1e-4 H and 1e-1 H) but
     make the surface-tension-dominated tip elements (s/h ≫ 1) stiff for Newton.
     """
-    return res.tip_fraction * min(params.s, TIP_SIZE_CAP / res.tip_fraction)
+    return res.tip_fraction * min(scene.s, TIP_SIZE_CAP / res.tip_fraction)
 
 
-def elements_across(params: RidgeParameters, res: Resolution) -> int:
+def elements_across(scene: Scene, res: Resolution) -> int:
     """Elements across the layer thickness: thin layers shear strongly (the ridge's
     volume is drawn in sideways, u_X ≫ H at s ≥ 1e3), which needs more of them."""
-    return math.ceil(res.elements_per_arm * max(1.0, (params.s / 100.0) ** 0.25))
+    return math.ceil(res.elements_per_arm * max(1.0, (scene.s / 100.0) ** 0.25))
 
 
-def mesh_key(params: RidgeParameters, res: Resolution) -> tuple:
+def mesh_key(scene: Scene, res: Resolution) -> tuple:
     """Everything `scene_mesh` depends on: two scenes with equal keys get the same mesh
     (so one can be warm-started from the other without changing the discretisation)."""
-    return (res, tip_element_size(params, res), elements_across(params, res), ridge_width(params))
+    return (res, tip_element_size(scene, res), elements_across(scene, res), ridge_width(scene))
 
 
-def scene_mesh(params: RidgeParameters, res: Resolution) -> Mesh:
+def scene_mesh(scene: Scene, res: Resolution) -> Mesh:
     """The base (level-0) mesh of a scene."""
     # The final level has elements 2^refinements smaller than the base.
-    rho_min = tip_element_size(params, res) * 2.0**res.refinements / math.sqrt(2.0)
+    rho_min = tip_element_size(scene, res) * 2.0**res.refinements / math.sqrt(2.0)
     rho_min = min(rho_min, 0.05)
-    ell = ridge_width(params)
+    ell = ridge_width(scene)
     W = res.width_factor * ell
     dx = 1.0 - 1.0 / res.ring_ratio  # continue from the last ring's radial spacing
-    M = elements_across(params, res)
+    M = elements_across(scene, res)
     # Across the ridge (X < 3ℓ) the columns stay as wide as the layer's elements are
     # tall (near-square elements), then grow freely towards the clamped wall.
     cap = 1.0 / M

@@ -24,12 +24,14 @@ from .assembly import Discretization, discretize
 from .continuation import ContinuationOptions, ContinuationRecord, continuation
 from .energy import hessian_values, hessian_vector_product, residual, strain_margin
 from .errors import SolverError
-from .material import make_material
+from .linsolve import Factorization
+from .materials import as_material
 from .mesh import prolongate, refine
 from .newton import NewtonOptions, NewtonProblem, newton
-from .parameters import validate_parameters
 from .resolution import get_resolution, scene_mesh
+from .scene import as_scene
 from .solution import RidgeSolution, tip_angle
+from .solver_cache import resolve_cache
 
 THIN_LAYER_S = 1e3  # above it a stalled continuation is told about the base-mesh limit
 
@@ -84,35 +86,72 @@ def _rest_state(disc: Discretization, material) -> np.ndarray:
 
 
 def solve_ridge(
-    s: float,
-    theta_s: float,
-    model: str = "neo-hookean",
+    s,
+    theta_s: float | None = None,
+    material=None,
     I_m: float | None = None,
     resolution="default",
     *,
+    model: str | None = None,
     newton_options: NewtonOptions = NewtonOptions(),
     continuation_options: ContinuationOptions = ContinuationOptions(),
     initial_guess: RidgeSolution | None = None,
+    cache=None,
 ) -> RidgeSolution:
-    """Static wetting ridge for s = γ_s/(GH) and solid angle θ_S (degrees).
+    """Static wetting ridge of one scene: the saddle point of 𝒰, eq. (4) of the paper (ftot).
 
-    ``initial_guess``: a solution of a nearby scene with the same model (a neighbour
-    in a sweep). Newton then starts at full load from its fields interpolated onto
-    this scene's base mesh; when that fails the load continuation from rest runs as
-    usual, so the result never depends on the guess beyond the solver tolerance.
-    ``timings["warm_start"]`` says whether the guess was used.
+    Parameters
+    ----------
+    s : float or Scene
+        s = γ_s/(GH), or a whole `Scene` (then give neither theta_s nor the material).
+    theta_s : float
+        Solid angle θ_S in degrees, γ/γ_s = 2 cos(θ_S/2).
+    material : Material or str, optional
+        The hyperelastic law (default Neo-Hookean), or its name.
+    I_m : float, optional
+        Gent's I_m (a convenience: implies the Gent law).
+    resolution : str or Resolution
+        Mesh sizing ("coarse", "default", "fine" or a `Resolution`).
+    model : str, optional
+        The law's name (as ``material``).
+    newton_options, continuation_options : optional
+        Solver settings.
+    initial_guess : RidgeSolution, optional
+        A solution of a nearby scene with the same law (a neighbour in a sweep). Newton
+        then starts at full load from its fields interpolated onto this scene's base
+        mesh; when that fails the load continuation from rest runs as usual, so the
+        result never depends on the guess beyond the solver tolerance.
+        ``timings["warm_start"]`` says whether the guess was used.
+    cache : SolverCache, optional
+        Where the discretisation and the last factorisation are kept for later
+        gradients and warm re-solves (default: `default_cache()`).
 
-    Raises ValueError for parameters out of range (before any compute) and
-    SolverError, with diagnostics, when a solve does not converge.
+    Returns
+    -------
+    RidgeSolution
+
+    Raises
+    ------
+    ValueError
+        For parameters out of range, before any compute.
+    SolverError
+        With diagnostics, when a solve does not converge.
+
+    Example
+    -------
+    >>> sol = solve_ridge(1.0, 120.0)                                   # doctest: +SKIP
+    >>> sol.ridge_height, sol.error_estimate                            # doctest: +SKIP
     """
-    params = validate_parameters(s, theta_s, model, I_m)
+    scene = as_scene(s, theta_s, material, model=model, I_m=I_m)
     res = get_resolution(resolution)
     _check_options(newton_options=newton_options, continuation_options=continuation_options)
     if initial_guess is not None and not isinstance(initial_guess, RidgeSolution):
         raise TypeError(f"initial_guess must be a RidgeSolution or None, got {type(initial_guess).__name__}")
+    cache = resolve_cache(cache)
     _require_x64()
     t_start = time.perf_counter()
-    material = make_material(params.model, params.I_m, res.formulation)
+    params = scene
+    material = scene.material
     load = params.gamma_ratio
     timings = {"mesh": 0.0}
 
@@ -120,8 +159,8 @@ def solve_ridge(
     disc = discretize(scene_mesh(params, res))
     timings["mesh"] += time.perf_counter() - t0
     warm = None
-    if (initial_guess is not None and initial_guess.parameters.model == params.model
-            and initial_guess.formulation == res.formulation):  # the same p means the same thing
+    if (initial_guess is not None and type(initial_guess.material) is type(material)
+            and initial_guess.material.formulation == material.formulation):  # the same p means the same thing
         warm = _warm_start(disc, material, params, initial_guess, newton_options)
     timings["warm_start"] = warm is not None
     try:
@@ -137,16 +176,16 @@ def solve_ridge(
                 continuation_options,
             )
     except SolverError as err:
-        err.diagnostics.update(level=0, dofs=disc.n_dofs, parameters=params.to_dict())
+        err.diagnostics.update(level=0, dofs=disc.n_dofs, scene=params.to_dict())
         if params.s >= THIN_LAYER_S:
             # measured: with the paper's W the stall load of thin layers falls with s
             # (0.64 at s = 3162 on the coarse mesh) while the isochoric form reaches
             # full load up to s = 1e4; a denser base mesh pushes either form further
             err.diagnostics["suggestion"] = (
                 "thin layers (s ≳ 1e3) are sheared strongly; "
-                + ("the isochoric formulation (Resolution(..., formulation='isochoric'), the presets' "
-                   "default) keeps the weak incompressibility honest there and reaches full load; "
-                   if res.formulation == "paper" else "")
+                + ("the isochoric formulation (e.g. NeoHookean(formulation='isochoric'), the default) "
+                   "keeps the weak incompressibility honest there and reaches full load; "
+                   if material.formulation == "paper" else "")
                 + "a custom Resolution with more base elements per arm (e.g. "
                 "Resolution('dense', 4, 2.0, 1.5, 16.0, 1)) reaches further at higher cost; for Gent a larger I_m")
         raise
@@ -181,10 +220,10 @@ def solve_ridge(
     timings["level_restarts"] = restarts
     u, p = disc.expand(z)
     if not (np.all(np.isfinite(u)) and np.all(np.isfinite(p))):
-        raise SolverError("solution contains non-finite values", {"parameters": params.to_dict()})
+        raise SolverError("solution contains non-finite values", {"scene": params.to_dict()})
     timings.update(stats.times)
-    return RidgeSolution(
-        parameters=params,
+    solution = RidgeSolution(
+        scene=scene,
         resolution=res.name,
         mesh=disc.mesh,
         displacement=u,
@@ -202,9 +241,16 @@ def solve_ridge(
         timings=timings | {"factorizations": stats.factorizations, "krylov_iterations": stats.krylov_iterations},
         continuation_loads=tuple(rec.loads),
         previous_displacement=previous,
-        formulation=res.formulation,
-        workspace={"discretization": disc, "factorization": factor, "state": z},
     )
+    _keep(cache, solution, disc, factor)
+    return solution
+
+
+def _keep(cache, solution: RidgeSolution, disc: Discretization, factor) -> None:
+    """What later gradients and warm re-solves on this solution's mesh reuse."""
+    cache.put("discretization", solution.mesh, disc)
+    if factor is not None:
+        cache.put("factorization", solution, factor)
 
 
 def _prolongate_state(levels: list, level: int, z: np.ndarray, fine: Discretization) -> np.ndarray:
@@ -263,7 +309,7 @@ def _reenter_path(levels, fine, path, material, params, newton_options, continua
                 "level": fine.mesh.level,
                 "dofs": fine.n_dofs,
                 "ridge_heights_so_far": heights,
-                "parameters": params.to_dict(),
+                "scene": params.to_dict(),
                 "suggestion": "the base mesh under-resolves the scene: a custom Resolution with more "
                 "base elements per arm, or resolution='coarse' to inspect it",
             },
@@ -296,89 +342,118 @@ def _warm_start(disc, material, params, guess: RidgeSolution, newton_options):
     return z, factor, st, rec
 
 
-def workspace(solution: RidgeSolution):
-    """(Discretization, reduced state z, factorisation or None) of a solution's mesh,
-    rebuilt and kept on the solution when it was loaded from a file."""
-    ws = solution.workspace
-    if "discretization" not in ws:
-        disc = discretize(solution.mesh)
-        ws.update(discretization=disc, factorization=None,
-                  state=disc.reduce(solution.displacement, solution.pressure))
-    return ws["discretization"], ws["state"], ws["factorization"]
+def workspace(solution: RidgeSolution, cache=None):
+    """(Discretization, reduced state z, factorisation or None) of a solution's mesh:
+    what the solve kept in ``cache``, rebuilt when it is gone (a solution loaded from a
+    file, a cleared cache); the factorisation is then None."""
+    cache = resolve_cache(cache)
+    disc = cache.get("discretization", solution.mesh, lambda: discretize(solution.mesh))
+    return disc, disc.reduce(solution.displacement, solution.pressure), cache.get("factorization", solution)
+
+
+def factorization(solution: RidgeSolution, cache=None, backend: str = "auto"):
+    """The factorised Hessian at a solution's state: the one its solve left in ``cache``,
+    else a fresh one (then kept there)."""
+    cache = resolve_cache(cache)
+    disc, z, factor = workspace(solution, cache)
+    if factor is None:
+        m = solution.material
+        H = disc.csr(np.asarray(hessian_values(jnp.asarray(z), disc.arrays, m, solution.s, n_full=disc.n_full)))
+        factor = Factorization(H, backend)
+        cache.put("factorization", solution, factor)
+    return factor
 
 
 def resolve_ridge(
     solution: RidgeSolution,
     s: float | None = None,
     theta_s: float | None = None,
+    material=None,
     I_m: float | None = None,
     *,
     newton_options: NewtonOptions = NewtonOptions(),
     max_halvings: int = 8,
+    cache=None,
 ) -> RidgeSolution:
     """The ridge at new parameters on the *same mesh*, warm-started from ``solution``.
 
     This is what finite-difference checks and fits need: the discrete problem changes
     only through its parameters. Newton starts from the given state; if it fails, the
-    parameters are approached in smaller steps (a homotopy from the old to the new
-    values, halving the step up to ``max_halvings`` times). The error estimate is the
-    one of the original multi-level solve.
+    parameters are approached along the homotopy from the old to the new values by
+    `continuation` (halving the step up to ``max_halvings`` times). The error estimate
+    is the one of the original multi-level solve.
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+    s, theta_s : float, optional
+        New values (default: the solution's).
+    material : Material, optional
+        A new material of the same law and formulation.
+    I_m : float, optional
+        A new I_m for a Gent solution (a convenience).
+    newton_options : NewtonOptions
+    max_halvings : int
+    cache : SolverCache, optional
+
+    Returns
+    -------
+    RidgeSolution
+
+    Raises
+    ------
+    ValueError, TypeError
+        For bad input (before any compute).
+    SolverError
+        When the homotopy stalls.
     """
     if not isinstance(solution, RidgeSolution):
         raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
     _check_options(newton_options=newton_options)
     if isinstance(max_halvings, bool) or not isinstance(max_halvings, numbers.Integral) or max_halvings < 0:
         raise ValueError(f"max_halvings must be an integer ≥ 0, got {max_halvings!r}")
-    old = solution.parameters
-    params = validate_parameters(
-        old.s if s is None else s,
-        old.theta_s if theta_s is None else theta_s,
-        old.model,
-        old.I_m if I_m is None else I_m,
-    )
+    old = solution.scene
+    if material is None and I_m is not None:
+        material = as_material(model=old.model, I_m=I_m, formulation=old.material.formulation)
+    new_material = old.material if material is None else as_material(material)
+    if (type(new_material) is not type(old.material)
+            or new_material.formulation != old.material.formulation):
+        raise ValueError(f"resolve_ridge keeps the law and its formulation: {old.material!r} cannot become "
+                         f"{new_material!r}; solve the new scene with solve_ridge")
+    params = old.replace(s=old.s if s is None else s, theta_s=old.theta_s if theta_s is None else theta_s,
+                         material=new_material)
+    cache = resolve_cache(cache)
     _require_x64()
     t_start = time.perf_counter()
-    disc, z, factor = workspace(solution)
+    disc, z, factor = workspace(solution, cache)
 
-    def point(t):  # parameters a fraction t of the way from old to new
+    def problem(t):  # the scene a fraction t of the way from the old to the new parameters
         def mix(a, b):
-            return (a + t * (b - a))
-        I = None if params.I_m is None else mix(old.I_m, params.I_m)
-        return (mix(old.s, params.s), mix(old.gamma_ratio, params.gamma_ratio),
-                make_material(params.model, I, solution.formulation))
+            return a + t * (b - a)
 
-    stats, t_done, step, halvings = None, 0.0, 1.0, 0
-    while t_done < 1.0:
-        t_try = min(1.0, t_done + step)
-        s_t, load_t, mat_t = point(t_try)
-        z_new, st, f_new = newton(newton_problem(disc, mat_t, s_t, load_t), z, newton_options, factor)
-        if stats is None:
-            stats = st
-        else:
-            stats.merge(st)
-        if st.converged:
-            t_done, z, factor = t_try, z_new, f_new
-            continue
-        halvings += 1
-        step *= 0.5
-        if halvings > max_halvings:
-            raise SolverError(
-                f"warm re-solve from {old.to_dict()} to {params.to_dict()} did not converge "
-                f"(reached {t_done:.3g} of the way)",
-                {
-                    "fraction_reached": t_done,
-                    "newton_iterations": stats.iterations,
-                    "last_newton_message": st.message,
-                    "residual_history": st.residual_history,
-                    "suggestion": "take smaller parameter steps, or solve the new scene from rest with solve_ridge",
-                },
-            )
+        m = jax.tree_util.tree_map(mix, old.material, params.material)
+        return newton_problem(disc, m, mix(old.s, params.s), mix(old.gamma_ratio, params.gamma_ratio))
+
+    options = ContinuationOptions(initial_step=1.0, growth=1.0, min_step=2.0**-max_halvings,
+                                  step_iterations=newton_options.max_iterations)
+    try:
+        z, factor, stats, _ = continuation(problem, None, z, 1.0, newton_options, options, factor=factor,
+                                           what=f"warm re-solve from {old.to_dict()} to {params.to_dict()}")
+    except SolverError as err:
+        d = err.diagnostics
+        raise SolverError(
+            f"warm re-solve from {old.to_dict()} to {params.to_dict()} did not converge "
+            f"(reached {d['load_reached']:.3g} of the way)",
+            {"fraction_reached": d["load_reached"], "last_newton_message": d["last_newton_message"],
+             "residual_history": d["residual_history"], "rejected_steps": d["rejected_steps"],
+             "suggestion": "take smaller parameter steps, or solve the new scene from rest with solve_ridge"},
+        ) from None
     u, p = disc.expand(z)
     if not (np.all(np.isfinite(u)) and np.all(np.isfinite(p))):
-        raise SolverError("solution contains non-finite values", {"parameters": params.to_dict()})
-    return dataclasses.replace(
+        raise SolverError("solution contains non-finite values", {"scene": params.to_dict()})
+    new = dataclasses.replace(
         solution,
-        parameters=params,
+        scene=params,
         displacement=u,
         pressure=p,
         ridge_height=_ridge_height(disc, z),
@@ -390,8 +465,9 @@ def resolve_ridge(
                                      "krylov_iterations": stats.krylov_iterations},
         continuation_loads=(),
         previous_displacement=None,
-        workspace={"discretization": disc, "factorization": factor, "state": z},
     )
+    _keep(cache, new, disc, factor)
+    return new
 
 
 def _ridge_height(disc: Discretization, z: np.ndarray) -> float:
@@ -402,3 +478,75 @@ def _error_estimate(heights: list) -> float:
     """|h_L − h_{L−1}|: an upper bound of the error on level L when the levels converge
     at least linearly in the element size (each level halves it)."""
     return abs(heights[-1] - heights[-2]) if len(heights) > 1 else float("nan")
+
+
+def solution_for(scene, resolution="default", cache=None) -> tuple[RidgeSolution, str]:
+    """The solution of a scene, reusing what ``cache`` holds.
+
+    The cached solution of this very scene; else a warm re-solve (`resolve_ridge`) from
+    a cached scene of the same law that has the very mesh a cold solve would build (same
+    s, resolution and ridge width: a fit changing I_m, or θ_S ≥ 120°); else a cold solve.
+
+    Parameters
+    ----------
+    scene : Scene
+    resolution : str or Resolution
+    cache : SolverCache, optional
+
+    Returns
+    -------
+    solution : RidgeSolution
+    how : {"cached", "warm", "cold"}
+
+    Raises
+    ------
+    SolverError
+        When the cold solve fails.
+    """
+    from .resolution import mesh_key
+
+    cache = resolve_cache(cache)
+    res = get_resolution(resolution)
+    key = (scene, res)
+    sol = cache.get("solution", key)
+    if sol is not None:
+        return sol, "cached"
+    mk = mesh_key(scene, res)
+    near = [(_distance(k[0].material, scene.material) + abs(k[0].theta_s - scene.theta_s) / 10.0, k)
+            for k, v in cache.items("solution")
+            if k[1] == res and type(k[0].material) is type(scene.material)
+            and k[0].material.formulation == scene.material.formulation and mesh_key(k[0], res) == mk]
+    how = "cold"
+    sol = None
+    if near:
+        start = min(near, key=lambda e: e[0])[1]
+        try:
+            sol = resolve_ridge(cache.get("solution", start), theta_s=scene.theta_s, material=scene.material,
+                                cache=cache)
+            how = "warm"
+        except SolverError:
+            sol = None
+    if sol is None:
+        sol = solve_ridge(scene, resolution=res, cache=cache)
+    cache.put("solution", key, sol)
+    return sol, how
+
+
+def remember(solution: RidgeSolution, cache=None) -> None:
+    """Seed ``cache`` with a solution you already have (loaded from a file, solved with
+    custom options): `solution_for`, `beta_value` and the fit then use it.
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+        Solved at a named resolution preset.
+    cache : SolverCache, optional
+    """
+    resolve_cache(cache).put("solution", (solution.scene, get_resolution(solution.resolution)), solution)
+
+
+def _distance(a, b) -> float:
+    """How far apart two materials of one law are: the sum over their parameters of
+    |x − y|/(|x| + |y|) (0 for equal ones, scale-free, finite at 0)."""
+    return sum(abs(x - y) / max(abs(x) + abs(y), 1e-300)
+               for x, y in zip(jax.tree_util.tree_leaves(a), jax.tree_util.tree_leaves(b), strict=True))

@@ -5,27 +5,52 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
-from .element import edge_p2_derivatives, p1_values, p2_gradients, p2_values
+from .element import edge_p2_derivatives, p1_values, p2_values, physical_p2_gradients_at
+from .frozen import FrozenDict, freeze, thaw
+from .locate import locate
 from .mesh import Mesh
-from .parameters import RidgeParameters
+from .scene import Scene
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: the scene with its material description (1: model, I_m, formulation)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class RidgeSolution:
-    """Static wetting ridge of one scene (lengths in H, pressure in G).
+    """Static wetting ridge of one scene (lengths in H, pressure in G): a frozen value.
 
-    ``ridge_height`` is h_r/H, the vertical displacement of the contact line;
-    ``tip_angle`` the measured solid opening angle in degrees; ``error_estimate``
-    bounds |h_r − h_r(exact)| from the difference with the next-coarser level.
+    Attributes
+    ----------
+    scene : Scene
+        s, θ_S and the material it was solved for.
+    resolution : str
+        The name of the mesh preset.
+    mesh : Mesh
+        The finest level.
+    displacement : ndarray (n_nodes, 2)
+        u at the P2 nodes (units of H).
+    pressure : ndarray (n_vertices,)
+        The incompressibility multiplier (units of G; its meaning depends on the
+        material's formulation).
+    ridge_height : float
+        h_r/H, the vertical displacement of the contact line.
+    tip_angle : float
+        The measured solid opening angle in degrees.
+    error_estimate : float
+        |h_r − h_r(next-coarser level)|, a bound of the discretisation error.
+    previous_displacement : ndarray or None
+        The next-coarser level's field interpolated onto ``mesh``: a derived quantity
+        (β) evaluated on both gives its own discretisation error.
+
+    The solver state built for it (its discretisation, the factorised Hessian) is kept
+    in the `SolverCache` the solve used, not on the solution.
     """
 
-    parameters: RidgeParameters
+    scene: Scene
     resolution: str
     mesh: Mesh
     displacement: np.ndarray  # (n_nodes, 2)
@@ -40,26 +65,34 @@ class RidgeSolution:
     converged: bool
     level_ridge_heights: tuple = ()  # h_r on each mesh level, coarse → fine
     level_dofs: tuple = ()
-    timings: dict = dataclasses.field(default_factory=dict)
+    timings: Mapping = FrozenDict()
     continuation_loads: tuple = ()
-    # the next-coarser level's displacement, interpolated exactly onto ``mesh``: any
-    # derived quantity (β) evaluated on both gives its own discretisation error estimate
     previous_displacement: np.ndarray | None = None
-    # the discrete strain measure the solve used (material.FORMULATIONS); it fixes
-    # what ``pressure`` means: the paper's multiplier, or that of the isochoric W
-    formulation: str = "isochoric"
-    # solver state kept for warm re-solves and adjoint solves on this mesh (the
-    # discretisation and the last factorised Hessian); never saved, rebuilt on demand
-    workspace: dict = dataclasses.field(default_factory=dict, repr=False, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "timings", freeze(self.timings))
+        for name in ("displacement", "pressure", "previous_displacement"):
+            a = getattr(self, name)
+            if isinstance(a, np.ndarray) and a.flags.writeable:  # a value: its arrays are read-only
+                a = a.copy()
+                a.flags.writeable = False
+                object.__setattr__(self, name, a)
 
     # ---- derived quantities
     @property
     def s(self) -> float:
-        return self.parameters.s
+        """s = γ_s/(GH)."""
+        return self.scene.s
 
     @property
     def theta_s(self) -> float:
-        return self.parameters.theta_s
+        """θ_S in degrees."""
+        return self.scene.theta_s
+
+    @property
+    def material(self):
+        """The scene's material."""
+        return self.scene.material
 
     def surface_profile(self) -> dict:
         """Free surface, tip first: reference X and deformed (x, y), in units of H."""
@@ -75,38 +108,43 @@ class RidgeSolution:
         return _chord_angles(self.mesh, self.displacement, count)
 
     # ---- point evaluation (reference coordinates)
-    def _locate(self, points):
-        pts = np.atleast_2d(np.asarray(points, float))
-        tri, local = _locate(self.mesh, pts)
-        return pts, tri, local
+    def displacement_at(self, points, cache=None) -> np.ndarray:
+        """u(X, Y) at reference points (P, 2) → (P, 2), units of H.
 
-    def displacement_at(self, points) -> np.ndarray:
-        """u(X, Y) at reference points (…, 2) → (…, 2)."""
-        _, tri, local = self._locate(points)
+        Raises
+        ------
+        ValueError
+            For a point outside the domain [0, W] × [0, 1].
+        """
+        tri, local = locate(self.mesh, points, cache)
         N = p2_values(local)
         return np.einsum("pa,pad->pd", N, self.displacement[self.mesh.elements[tri]])
 
-    def deformation_gradient_at(self, points) -> np.ndarray:
-        """F = I + ∂u/∂X at reference points → (…, 2, 2); piecewise linear, so it jumps
+    def deformation_gradient_at(self, points, cache=None) -> np.ndarray:
+        """F = I + ∂u/∂X at reference points → (P, 2, 2); piecewise linear, so it jumps
         across element edges (each point takes the element that contains it)."""
-        _, tri, local = self._locate(points)
-        grad = _physical_gradients(self.mesh, tri, local)  # (P, 6, 2)
+        tri, local = locate(self.mesh, points, cache)
+        _, J = self.mesh.affine(tri)
+        grad = physical_p2_gradients_at(J, local)  # (P, 6, 2)
         gu = np.einsum("pai,paj->pij", self.displacement[self.mesh.elements[tri]], grad)
         return np.eye(2) + gu
 
-    def pressure_at(self, points) -> np.ndarray:
-        _, tri, local = self._locate(points)
+    def pressure_at(self, points, cache=None) -> np.ndarray:
+        """The multiplier p at reference points → (P,), units of G."""
+        tri, local = locate(self.mesh, points, cache)
         return np.einsum("pa,pa->p", p1_values(local), self.pressure[self.mesh.elements[tri, :3]])
 
     # ---- reporting
     def summary(self) -> dict:
+        """The numbers of the solution as a JSON-able dict (no arrays)."""
         return {
             "s": self.s,
             "theta_s_deg": self.theta_s,
-            "model": self.parameters.model,
-            "I_m": self.parameters.I_m,
+            "model": self.scene.model,
+            "I_m": self.scene.I_m,
+            "material": self.material.to_dict(),
             "resolution": self.resolution,
-            "formulation": self.formulation,
+            "formulation": self.material.formulation,
             "ridge_height": self.ridge_height,
             "tip_angle_deg": self.tip_angle,
             "error_estimate": self.error_estimate,
@@ -121,7 +159,7 @@ class RidgeSolution:
             "level_ridge_heights": list(self.level_ridge_heights),
             "level_dofs": list(self.level_dofs),
             "continuation_loads": list(self.continuation_loads),
-            "timings_s": dict(self.timings),
+            "timings_s": thaw(self.timings),
         }
 
     # ---- persistence
@@ -132,7 +170,7 @@ class RidgeSolution:
             path = path.with_suffix(".npz")
         meta = self.summary() | {
             "format_version": FORMAT_VERSION,
-            "parameters": self.parameters.to_dict(),
+            "scene": self.scene.to_dict(),
             "residual_history": list(self.residual_history),
             "n_vertices": self.mesh.n_vertices,
             "level": self.mesh.level,
@@ -151,14 +189,25 @@ class RidgeSolution:
 
     @classmethod
     def load(cls, path) -> "RidgeSolution":
+        """Read a solution written by `save` (formats 1 and 2).
+
+        Raises
+        ------
+        ValueError
+            When the file is not a softridge solution (naming the file).
+        """
         with np.load(Path(path), allow_pickle=False) as f:
             meta = json.loads(str(f["meta"]))
-            if meta.get("format_version") != FORMAT_VERSION:
-                raise ValueError(f"{path}: unsupported softridge file format {meta.get('format_version')}")
+            version = meta.get("format_version")
+            if version not in (1, FORMAT_VERSION):
+                raise ValueError(f"{path}: unsupported softridge file format {version}")
+            # format 1 held model, I_m and, from 0.2 on, the formulation beside them
+            spec = meta["scene"] if version == FORMAT_VERSION else meta["parameters"] | {
+                "formulation": meta.get("formulation", "paper")}
             mesh = Mesh(f["nodes"], f["elements"], int(meta["n_vertices"]), f["surface_edges"],
                         float(meta["domain_width"]), int(meta["level"]))
             return cls(
-                parameters=RidgeParameters(**meta["parameters"]),
+                scene=Scene.from_dict(spec),
                 resolution=meta["resolution"],
                 mesh=mesh,
                 displacement=f["displacement"],
@@ -176,8 +225,6 @@ class RidgeSolution:
                 timings=meta["timings_s"],
                 continuation_loads=tuple(meta["continuation_loads"]),
                 previous_displacement=f["previous_displacement"] if "previous_displacement" in f else None,
-                # files written before the isochoric form existed hold the paper's
-                formulation=meta.get("formulation", "paper"),
             )
 
 
@@ -201,37 +248,3 @@ def _chord_angles(mesh: Mesh, u: np.ndarray, count: int):
     d = mesh.nodes[idx, 0]
     rel = (mesh.nodes[idx] + u[idx]) - (mesh.nodes[tip] + u[tip])
     return 2.0 * np.degrees(np.arctan2(rel[:, 0], -rel[:, 1])), d
-
-
-def _affine(mesh: Mesh, tri: np.ndarray):
-    """First vertex and Jacobian ∂X/∂(ξ, η) of the affine map of each triangle."""
-    v = mesh.nodes[mesh.elements[tri, :3]]
-    return v[:, 0], np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]], axis=-1)
-
-
-def _physical_gradients(mesh: Mesh, tri: np.ndarray, local: np.ndarray) -> np.ndarray:
-    _, J = _affine(mesh, tri)
-    return np.einsum("pak,pkd->pad", p2_gradients(local), np.linalg.inv(J))
-
-
-def _locate(mesh: Mesh, pts: np.ndarray):
-    """Containing triangle and reference coordinates of each point."""
-    from matplotlib.tri import Triangulation
-
-    key = id(mesh)
-    cache = _FINDERS.get(key)
-    if cache is None or cache[0] is not mesh:
-        triang = Triangulation(mesh.vertices[:, 0], mesh.vertices[:, 1], mesh.triangles)
-        cache = (mesh, triang.get_trifinder())
-        _FINDERS.clear()
-        _FINDERS[key] = cache
-    tri = cache[1](pts[:, 0], pts[:, 1])
-    if np.any(tri < 0):
-        bad = pts[tri < 0][0]
-        raise ValueError(f"point {tuple(bad)} lies outside the reference domain [0, W] × [0, 1]")
-    origin, J = _affine(mesh, tri)
-    local = np.linalg.solve(J, (pts - origin)[..., None])[..., 0]
-    return tri, local
-
-
-_FINDERS: dict = {}

@@ -32,10 +32,12 @@ from pathlib import Path
 import numpy as np
 
 from .cache import SceneCache, scene_key
-from .dissipation import Sampling, get_sampling, validate_n
+from .checks import validate_n
+from .dissipation import Sampling, sampling_for
 from .errors import SolverError
-from .parameters import RidgeParameters, validate_parameters
+from .materials import as_material
 from .resolution import Resolution, get_resolution, tip_element_size
+from .scene import Scene, as_scene, check_s, check_theta, surface_energy_ratio
 from .solution import RidgeSolution
 
 STATIC_OUTPUTS = ("ridge_height", "tip_angle", "profile")
@@ -52,7 +54,7 @@ PROFILE_POINTS = 200
 class SceneTask:
     """Everything a worker needs for one static scene (picklable)."""
 
-    params: RidgeParameters
+    params: Scene
     resolution: Resolution
     static: tuple  # requested static outputs
     ns: tuple  # exponents for β (empty: no dissipation)
@@ -105,7 +107,7 @@ def surface_samples(sol: RidgeSolution, points: int = PROFILE_POINTS) -> dict:
     """The free surface at ``points`` reference positions from the tip to the wall,
     geometric from the tip element outwards (the tip is where the profile bends)."""
     prof = sol.surface_profile()
-    X = np.concatenate([[0.0], np.geomspace(tip_element_size(sol.parameters, get_resolution(sol.resolution)),
+    X = np.concatenate([[0.0], np.geomspace(tip_element_size(sol.scene, get_resolution(sol.resolution)),
                                             sol.mesh.width, points - 1)])
     return {"X": X.tolist(), "x": np.interp(X, prof["X"], prof["x"]).tolist(),
             "y": np.interp(X, prof["X"], prof["y"]).tolist()}
@@ -138,13 +140,12 @@ def run_scene(task: SceneTask, start=None) -> SceneResult:
     p = task.params
     try:
         if sol is None:
-            sol = solve_ridge(p.s, p.theta_s, p.model, p.I_m, task.resolution,
-                              initial_guess=_start_solution(start, cache))
+            sol = solve_ridge(p, resolution=task.resolution, initial_guess=_start_solution(start, cache))
         new = _static_record(sol)
         if "profile" in static:
             new[f"profile[{PROFILE_POINTS}]"] = surface_samples(sol)
         if ns:
-            res = beta(p.s, p.theta_s, ns, p.model, p.I_m, solution=sol, sampling=task.sampling)
+            res = beta(p, n=ns, solution=sol, sampling=task.sampling)
             for n, b, e in zip(res.n, res.beta, res.error_estimate, strict=True):
                 new[_beta_key(task.sampling, n)] = [b, e]
     except (SolverError, FloatingPointError) as err:
@@ -154,8 +155,7 @@ def run_scene(task: SceneTask, start=None) -> SceneResult:
         return SceneResult(stored, None, solved=True, from_cache=False, error=message)
     if cache:
         cache.store(task.key, new, sol if solved else None)
-    keep = dataclasses.replace(sol, workspace={})  # handed to the next scene; factorisations do not pickle
-    return SceneResult(stored | new, keep, solved=solved, from_cache=False)
+    return SceneResult(stored | new, sol, solved=solved, from_cache=False)  # the next scene's start
 
 
 def _init_worker() -> None:
@@ -201,7 +201,7 @@ def cached_solution(s, theta_s, model: str = "neo-hookean", I_m=None, resolution
     """The `RidgeSolution` a sweep stored in ``cache_dir`` for this scene, or None."""
     from . import __version__
 
-    params = validate_parameters(s, theta_s, model, I_m)
+    params = as_scene(s, theta_s, model=model, I_m=I_m)
     return SceneCache(Path(cache_dir)).solution(scene_key(params, get_resolution(resolution), __version__))
 
 
@@ -259,30 +259,26 @@ def sweep(
     from . import __version__, linear
 
     t_start = time.perf_counter()
-    s_vals = _values("s", s, lambda v: validate_parameters(v, 90.0).s)
-    theta_vals = _values("theta_s", theta_s, lambda v: validate_parameters(1.0, v).theta_s)
+    s_vals = _values("s", s, check_s)
+    theta_vals = _values("theta_s", theta_s, check_theta)
     if model == "gent":
         if I_m is None:
             raise ValueError("I_m is required for model='gent' (allowed range I_m > 0)")
-        im_vals = _values("I_m", I_m, lambda v: validate_parameters(1.0, 90.0, "gent", v).I_m)
+        im_vals = _values("I_m", I_m, lambda v: as_material(model="gent", I_m=v).I_m)
     else:
-        validate_parameters(1.0, 90.0, model, I_m)  # names model or a stray I_m
+        as_material(model=model, I_m=I_m)  # names model or a stray I_m
         im_vals = (None,)
     outputs = _check_outputs(outputs, n)
     n_vals = () if n is None else _values("n", n, validate_n)
     res = get_resolution(resolution)
-    smp = get_sampling(sampling if sampling is not None else (res.name if res.name in ("coarse", "default", "fine")
-                                                               else "default"))
+    smp = sampling_for(res, sampling)
     if on_failure not in ("raise", "record"):
         raise ValueError(f"on_failure must be 'raise' or 'record', got {on_failure!r}")
     if not isinstance(retry_failed, bool):
         raise ValueError(f"retry_failed must be True or False, got {retry_failed!r}")
     workers = _check_workers(workers, client)
     cache = None if cache_dir is None else SceneCache(Path(cache_dir))
-    for th in theta_vals:  # every scene in range before any compute
-        for im in im_vals:
-            for sv in s_vals:
-                validate_parameters(sv, th, model, im)
+    materials = {im: as_material(model=model, I_m=im) for im in im_vals}
 
     static = tuple(o for o in outputs if o in STATIC_OUTPUTS)
     ns = n_vals if "beta" in outputs else ()
@@ -290,7 +286,7 @@ def sweep(
     if static or ns:
         for th in theta_vals:
             for im in im_vals:
-                chains.append([SceneTask(RidgeParameters(sv, th, model, im), res, static, ns,
+                chains.append([SceneTask(Scene(sv, th, materials[im]), res, static, ns,
                                          smp if ns else None, str(cache.root) if cache else None, __version__,
                                          bool(retry_failed))
                                for sv in sorted(s_vals)])
@@ -346,7 +342,7 @@ def sweep(
         if "profile" in static:
             for k in "Xxy":
                 data[f"profile_{k}"] = (dims + ["profile_point"], prof[k])
-    g = np.array([RidgeParameters(1.0, th).gamma_ratio for th in theta_vals])
+    g = surface_energy_ratio(np.array(theta_vals, float))
     S = np.array(s_vals)
     if "beta_linear" in outputs:
         data["beta_linear"] = (["s", "theta_s", "n"], np.asarray(linear.beta_hat(

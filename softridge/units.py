@@ -15,37 +15,40 @@ speed [m/s], θ_S [degrees]; β and n are dimensionless.
 
 Every input is a plain number in those SI units (floats or numpy arrays, except in
 :class:`Experiment`, which holds scalars) **or** a pint quantity, detected by duck
-typing (it has ``.to`` and ``.magnitude``) and converted with ``.to(unit).magnitude``;
-pint itself is never imported here. Inputs are validated before any compute: a
-non-finite value, a non-positive G, γ_s, H, U or λ, γ outside (0, 2γ_s), θ_S outside
-(0°, 180°) or a quantity of the wrong dimension raise ``ValueError`` naming the
-parameter and its allowed range or unit.
+typing (it has ``.to`` and ``.magnitude``) and converted with pint. Inputs are validated
+before any compute: a non-finite value, a non-positive G, γ_s, H, U or λ, γ outside
+(0, 2γ_s), θ_S outside (0°, 180°) or a quantity of the wrong dimension raise
+``ValueError`` naming the parameter and its allowed range or unit.
 
-:class:`Experiment` bundles one measurement; :func:`force_at` answers "what force at
-1 µm/s on a 5 µm film?" in one call (it runs :func:`softridge.beta.beta`).
+:class:`Experiment` bundles one measurement; :func:`force_at` gives the dissipated power
+and force of one experiment in one call (it runs :func:`softridge.beta.beta`).
 
-For text (CSV headers, metadata) :func:`parse_length` and :func:`parse_quantity_string`
-read values with units from the explicit factor table :data:`UNITS`.
+For text (CSV headers, metadata) :func:`parse_quantity_string` reads "<number> <unit>"
+with pint's application registry (:func:`pint.get_application_registry`);
+:func:`parse_length` and :func:`from_si` convert the thickness-column units of
+:data:`UNITS`. pint is imported only inside the functions that need it, so importing
+this module does not import pint.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import decimal
 import math
 import re
+from types import MappingProxyType
 
 import numpy as np
 
-from .checks import check_shapes
+from .angles import solid_angle, surface_energy_ratio
+from .checks import N_RANGE, check_shapes
 
 __all__ = [
     "UNITS",
     "Experiment",
-    "ForceResult",
     "characteristic_speed",
     "dissipated_power",
     "dissipative_force",
-    "force_at",
     "from_si",
     "gamma_from_theta",
     "parse_length",
@@ -53,32 +56,25 @@ __all__ = [
     "surface_number",
     "theta_from_gamma",
     "thickness",
-    "to_si",
 ]
 
-# Factors to SI (Pa, N/m, s, m/s, m, degrees), per kind of quantity. Case matters (mPa ≠ MPa).
-UNITS: dict[str, dict[str, float]] = {
-    "length": {"m": 1.0, "mm": 1e-3, "um": 1e-6, "µm": 1e-6, "μm": 1e-6, "nm": 1e-9},  # µ: micro sign, μ: mu
-    "pressure": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6},
-    "surface energy": {"N/m": 1.0, "mN/m": 1e-3, "J/m^2": 1.0, "mJ/m^2": 1e-3},
-    "time": {"s": 1.0, "ms": 1e-3},
-    "speed": {"m/s": 1.0, "mm/s": 1e-3, "um/s": 1e-6, "µm/s": 1e-6, "μm/s": 1e-6},
-    "angle": {"deg": 1.0, "°": 1.0},
-}
-def to_si(value, factor: float):
-    """``value`` × ``factor``, dividing by 1/factor for sub-units so "36 mN/m" gives 0.036 correctly rounded."""
-    return value * factor if factor >= 1.0 else value / round(1.0 / factor)
+# The thickness-column units of the data file format (softridge.data): factor to metres.
+UNITS = MappingProxyType({
+    "length": MappingProxyType({"m": 1.0, "mm": 1e-3, "um": 1e-6, "µm": 1e-6, "μm": 1e-6, "nm": 1e-9}),  # µ, μ
+})
 
-
-def from_si(value, factor: float):
-    """The inverse of :func:`to_si`."""
-    return value / factor if factor >= 1.0 else value * round(1.0 / factor)
-
-
-_SI_UNIT = {"length": "m", "pressure": "Pa", "surface energy": "N/m", "time": "s", "speed": "m/s", "angle": "deg"}
+# kind accepted by parse_quantity_string: (SI unit of the result, units to suggest)
+_KINDS = MappingProxyType({
+    "pressure": ("Pa", "Pa, kPa, MPa"),
+    "surface energy": ("N/m", "N/m, mN/m, J/m^2, mJ/m^2"),
+    "time": ("s", "s, ms"),
+    "speed": ("m/s", "m/s, mm/s, um/s"),
+    "length": ("m", "m, mm, um, nm"),
+    "angle": ("deg", "deg, °, rad"),
+})
 
 # (pint unit string, description) of each named parameter
-_PARAM = {
+_PARAM = MappingProxyType({
     "G": ("Pa", "shear modulus"),
     "gamma_s": ("N/m", "solid surface energy"),
     "gamma": ("N/m", "liquid surface tension"),
@@ -90,7 +86,7 @@ _PARAM = {
     "s": ("dimensionless", "surface number γ_s/(GH)"),
     "beta": ("dimensionless", "dissipation factor"),
     "n": ("dimensionless", "Chasset–Thirion exponent"),
-}
+})
 
 
 # --------------------------------------------------------------------------- input conversion
@@ -108,17 +104,34 @@ def _is_complex(value) -> bool:
         return False
 
 
-def _magnitude(name: str, value):
+def magnitude(name: str, value):
     """``value`` in the SI unit of parameter ``name`` as float (0-d) or float ndarray."""
     unit, desc = _PARAM[name]
+    what, expected = f"{name} ({desc})", f"a real number (in {unit})"
     if _is_quantity(value):
+        import pint  # a quantity was given, so pint is there
+
         try:
-            value = value.to(unit).magnitude
-        except Exception as exc:  # pint's DimensionalityError (or an undefined unit)
-            units = getattr(value, "units", "?")
-            raise ValueError(f"{name} ({desc}) must be convertible to {unit}, got a quantity in {units}") from exc
-    arr = _finite_real(value, f"{name} ({desc})", f"a real number (in {unit})")
+            factor = (1.0 * value.units).to(unit).magnitude
+        except (pint.PintError, AttributeError, TypeError) as exc:  # wrong dimension, undefined unit, not pint's
+            raise ValueError(f"{what} must be convertible to {unit}, got a quantity in "
+                             f"{getattr(value, 'units', '?')} ({getattr(value, 'dimensionality', '?')})") from exc
+        scaled = _scale(_finite_real(value.magnitude, what, expected), factor)
+        if not np.all(np.isfinite(scaled)):
+            raise ValueError(f"{what} must be finite, got {value!r} = {_fmt(scaled)} {unit}")
+        value = scaled
+    arr = _finite_real(value, what, expected)
     return float(arr) if arr.ndim == 0 else arr
+
+
+def _scale(x, factor: float):
+    """``x`` × ``factor``, correctly rounded when ``factor`` or 1/``factor`` is an integer
+    (the k, M, m, µ, n prefixes): x/1000 rather than x × 0.001, so 36 mN/m gives 0.036."""
+    with np.errstate(all="ignore"):  # an overflow is reported by the caller
+        for f, op in ((factor, np.multiply), (1.0 / factor if factor else math.inf, np.divide)):
+            if 1.0 <= f < 2.0**53 and abs(f - round(f)) <= 1e-12 * f:
+                return op(x, float(round(f)))
+        return np.multiply(x, factor)
 
 
 def _finite_real(value, what: str, expected: str) -> np.ndarray:
@@ -134,16 +147,16 @@ def _finite_real(value, what: str, expected: str) -> np.ndarray:
     return arr
 
 
-def _positive(name: str, value):
-    x = _magnitude(name, value)
+def positive(name: str, value):
+    x = magnitude(name, value)
     if not np.all(np.asarray(x) > 0.0):
         unit, desc = _PARAM[name]
         raise ValueError(f"{name} ({desc}) must be > 0 {unit} (allowed range (0, inf)), got {value!r}")
     return x
 
 
-def _theta(value):
-    x = _magnitude("theta_s", value)
+def solid_angle_degrees(value):
+    x = magnitude("theta_s", value)
     if not np.all((np.asarray(x) > 0.0) & (np.asarray(x) < 180.0)):
         raise ValueError(f"theta_s (solid angle) must lie in the open interval (0, 180) degrees, got {value!r}")
     return x
@@ -151,7 +164,7 @@ def _theta(value):
 
 def _gamma(value, gamma_s):
     """γ checked against 0 < γ < 2γ_s (γ_s already converted)."""
-    x = _magnitude("gamma", value)
+    x = magnitude("gamma", value)
     check_shapes(gamma=x, gamma_s=gamma_s)
     with np.errstate(over="ignore"):  # 2 gamma_s = inf for gamma_s > 9e307: still a valid bound
         bound = 2.0 * np.asarray(gamma_s)
@@ -163,9 +176,10 @@ def _gamma(value, gamma_s):
 
 
 def _exponent(value):
-    x = _magnitude("n", value)
-    if not np.all((np.asarray(x) >= 0.0) & (np.asarray(x) < 1.0)):
-        raise ValueError(f"n (Chasset–Thirion exponent) must lie in [0, 1), got {value!r}")
+    x = magnitude("n", value)
+    lo, hi = N_RANGE  # n = 0 allowed here: D = β γ U, the elastic limit
+    if not np.all((np.asarray(x) >= lo) & (np.asarray(x) < hi)):
+        raise ValueError(f"n (Chasset–Thirion exponent) must lie in [{lo:g}, {hi:g}), got {value!r}")
     return x
 
 
@@ -174,7 +188,7 @@ def _fmt(x) -> str:
     return f"{float(x):.6g}" if x.ndim == 0 else np.array2string(x, precision=6)
 
 
-def _result(name: str, formula: str, compute, positive: bool = True):
+def checked_result(name: str, formula: str, compute, positive: bool = True):
     """``compute()`` in float64 (no ZeroDivisionError, no warnings) as a float (0-d) or array;
     ValueError naming the quantity when it over- or underflows (not finite, or not > 0
     where it must be)."""
@@ -187,7 +201,7 @@ def _result(name: str, formula: str, compute, positive: bool = True):
     return float(v) if v.ndim == 0 else v
 
 
-def _scalar(name: str, x):
+def scalar(name: str, x):
     if np.ndim(x) != 0:
         raise ValueError(f"{name} must be a scalar here, got an array of shape {np.shape(x)}")
     return float(x)
@@ -197,25 +211,101 @@ def _scalar(name: str, x):
 
 
 def surface_number(G, gamma_s, H):
-    """s = γ_s/(G H) (dimensionless), eq. (definitionbeta); floats or arrays (broadcast)."""
-    G, gamma_s, H = _positive("G", G), _positive("gamma_s", gamma_s), _positive("H", H)
+    """The surface number s = γ_s/(G H) of eq. (definitionbeta).
+
+    Parameters
+    ----------
+    G : float, array or pint quantity
+        Shear modulus [Pa], > 0.
+    gamma_s : float, array or pint quantity
+        Solid surface energy [N/m], > 0.
+    H : float, array or pint quantity
+        Layer thickness [m], > 0.
+
+    Returns
+    -------
+    float or ndarray
+        s (dimensionless); the inputs broadcast against each other.
+
+    Raises
+    ------
+    ValueError
+        If an input is not finite, not > 0, of the wrong dimension, the shapes do not
+        broadcast, or s is not representable in float64.
+
+    Example
+    -------
+    >>> round(surface_number(1e3, 0.036, 36e-6), 12)
+    1.0
+    """
+    G, gamma_s, H = positive("G", G), positive("gamma_s", gamma_s), positive("H", H)
     check_shapes(G=G, gamma_s=gamma_s, H=H)
-    return _result("s", "gamma_s/(G H)", lambda: np.divide(gamma_s, np.multiply(G, H)))
+    return checked_result("s", "gamma_s/(G H)", lambda: np.divide(gamma_s, np.multiply(G, H)))
 
 
 def thickness(G, gamma_s, s):
-    """H = γ_s/(G s) [m], the inverse of :func:`surface_number`."""
-    G, gamma_s, s = _positive("G", G), _positive("gamma_s", gamma_s), _positive("s", s)
+    """The layer thickness H = γ_s/(G s), the inverse of :func:`surface_number`.
+
+    Parameters
+    ----------
+    G : float, array or pint quantity
+        Shear modulus [Pa], > 0.
+    gamma_s : float, array or pint quantity
+        Solid surface energy [N/m], > 0.
+    s : float or array
+        Surface number, > 0.
+
+    Returns
+    -------
+    float or ndarray
+        H [m].
+
+    Raises
+    ------
+    ValueError
+        If an input is not finite, not > 0, of the wrong dimension, or H is not
+        representable in float64.
+
+    Example
+    -------
+    >>> round(thickness(1e3, 0.036, 1.0), 15)
+    3.6e-05
+    """
+    G, gamma_s, s = positive("G", G), positive("gamma_s", gamma_s), positive("s", s)
     check_shapes(G=G, gamma_s=gamma_s, s=s)
-    return _result("H", "gamma_s/(G s)", lambda: np.divide(gamma_s, np.multiply(G, s)))
+    return checked_result("H", "gamma_s/(G s)", lambda: np.divide(gamma_s, np.multiply(G, s)))
 
 
 def theta_from_gamma(gamma, gamma_s):
-    """θ_S = 2 arccos(γ/(2γ_s)) in degrees, for 0 < γ < 2γ_s (so θ_S ∈ (0°, 180°))."""
-    gamma_s = _positive("gamma_s", gamma_s)
+    """The solid angle θ_S = 2 arccos(γ/(2γ_s)).
+
+    Parameters
+    ----------
+    gamma : float, array or pint quantity
+        Liquid surface tension [N/m], 0 < γ < 2γ_s.
+    gamma_s : float, array or pint quantity
+        Solid surface energy [N/m], > 0.
+
+    Returns
+    -------
+    float or ndarray
+        θ_S in degrees, in (0, 180).
+
+    Raises
+    ------
+    ValueError
+        If γ lies outside (0, 2γ_s), γ_s is not > 0, an input is not finite or of the
+        wrong dimension, or θ_S rounds to 180°.
+
+    Example
+    -------
+    >>> round(theta_from_gamma(0.036, 0.036), 12)
+    120.0
+    """
+    gamma_s = positive("gamma_s", gamma_s)
     gamma = _gamma(gamma, gamma_s)
-    out = _result("theta_s", "2 arccos(gamma/(2 gamma_s))",
-                  lambda: 2.0 * np.degrees(np.arccos(np.divide(gamma, np.multiply(2.0, gamma_s)))))
+    out = checked_result("theta_s", "2 arccos(gamma/(2 gamma_s))",
+                  lambda: solid_angle(np.divide(gamma, gamma_s)))
     if not np.all(np.asarray(out) < 180.0):  # gamma/gamma_s underflows: θ_S would round to 180°
         raise ValueError(f"gamma (liquid surface tension) = {gamma!r} N/m is too small against gamma_s = "
                          f"{gamma_s!r} N/m: theta_s = 2 arccos(gamma/(2 gamma_s)) rounds to 180 degrees")
@@ -223,42 +313,135 @@ def theta_from_gamma(gamma, gamma_s):
 
 
 def gamma_from_theta(theta_s_deg, gamma_s):
-    """γ = 2γ_s cos(θ_S/2) [N/m], θ_S in degrees (or an angle quantity) in (0°, 180°)."""
-    gamma_s = _positive("gamma_s", gamma_s)
-    theta = _theta(theta_s_deg)
+    """The liquid surface tension γ = 2γ_s cos(θ_S/2), the inverse of :func:`theta_from_gamma`.
+
+    Parameters
+    ----------
+    theta_s_deg : float, array or pint quantity
+        Solid angle θ_S in degrees (or an angle quantity), in (0, 180).
+    gamma_s : float, array or pint quantity
+        Solid surface energy [N/m], > 0.
+
+    Returns
+    -------
+    float or ndarray
+        γ [N/m].
+
+    Raises
+    ------
+    ValueError
+        If θ_S lies outside (0°, 180°), γ_s is not > 0, or an input is not finite or of
+        the wrong dimension.
+
+    Example
+    -------
+    >>> round(gamma_from_theta(120.0, 0.036), 15)
+    0.036
+    """
+    gamma_s = positive("gamma_s", gamma_s)
+    theta = solid_angle_degrees(theta_s_deg)
     check_shapes(theta_s=theta, gamma_s=gamma_s)
-    return _result("gamma", "2 gamma_s cos(theta_s/2)",
-                   lambda: 2.0 * np.asarray(gamma_s) * np.cos(np.radians(theta) / 2.0))
+    return checked_result("gamma", "2 gamma_s cos(theta_s/2)",
+                   lambda: np.asarray(gamma_s) * surface_energy_ratio(np.asarray(theta, float)))
 
 
 def characteristic_speed(G, gamma_s, relaxation_time):
-    """U* = γ_s/(G λ) [m/s]."""
-    G, gamma_s = _positive("G", G), _positive("gamma_s", gamma_s)
-    lam = _positive("relaxation_time", relaxation_time)
+    """The characteristic speed U* = γ_s/(G λ).
+
+    Parameters
+    ----------
+    G : float, array or pint quantity
+        Shear modulus [Pa], > 0.
+    gamma_s : float, array or pint quantity
+        Solid surface energy [N/m], > 0.
+    relaxation_time : float, array or pint quantity
+        Relaxation time λ [s], > 0.
+
+    Returns
+    -------
+    float or ndarray
+        U* [m/s].
+
+    Raises
+    ------
+    ValueError
+        If an input is not finite, not > 0, of the wrong dimension, or U* is not
+        representable in float64.
+
+    Example
+    -------
+    >>> characteristic_speed(1e3, 0.036, 1e-3)
+    0.036
+    """
+    G, gamma_s = positive("G", G), positive("gamma_s", gamma_s)
+    lam = positive("relaxation_time", relaxation_time)
     check_shapes(G=G, gamma_s=gamma_s, relaxation_time=lam)
-    return _result("U_star", "gamma_s/(G relaxation_time)", lambda: np.divide(gamma_s, np.multiply(G, lam)))
+    return checked_result("U_star", "gamma_s/(G relaxation_time)", lambda: np.divide(gamma_s, np.multiply(G, lam)))
 
 
 def _power_inputs(beta, gamma, U, U_star, n):
-    b = _magnitude("beta", beta)
+    b = magnitude("beta", beta)
     if not np.all(np.asarray(b) >= 0.0):
         raise ValueError(f"beta (dissipation factor) must be >= 0, got {beta!r}")
-    out = b, _positive("gamma", gamma), _positive("U", U), _positive("U_star", U_star), _exponent(n)
+    out = b, positive("gamma", gamma), positive("U", U), positive("U_star", U_star), _exponent(n)
     check_shapes(**dict(zip(("beta", "gamma", "U", "U_star", "n"), out, strict=True)))
     return out
 
 
 def dissipated_power(beta, gamma, U, U_star, n):
-    """D = β γ U (U/U*)^n [W/m]: power dissipated per unit length of contact line."""
+    """The power dissipated per unit length of contact line, D = β γ U (U/U*)^n.
+
+    Parameters
+    ----------
+    beta : float, array or pint quantity
+        Dissipation factor β (dimensionless), >= 0.
+    gamma : float, array or pint quantity
+        Liquid surface tension γ [N/m], > 0.
+    U : float, array or pint quantity
+        Contact-line speed [m/s], > 0.
+    U_star : float, array or pint quantity
+        Characteristic speed U* [m/s], > 0 (see :func:`characteristic_speed`).
+    n : float or array
+        Chasset–Thirion exponent, in [0, 1).
+
+    Returns
+    -------
+    float or ndarray
+        D [W/m].
+
+    Raises
+    ------
+    ValueError
+        If an input is out of its range, not finite or of the wrong dimension, or D is
+        not representable in float64.
+
+    Example
+    -------
+    >>> dissipated_power(0.5, 0.05, 1e-6, 1e-6, 0.5)
+    2.5e-08
+    """
     b, gamma, U, U_star, n = _power_inputs(beta, gamma, U, U_star, n)
-    return _result("D", "beta gamma U (U/U_star)^n", lambda: np.asarray(b) * gamma * U * np.divide(U, U_star) ** n,
-                   positive=False)
+    return checked_result("D", "beta gamma U (U/U_star)^n",
+                          lambda: np.asarray(b) * gamma * U * np.divide(U, U_star) ** n, positive=False)
 
 
 def dissipative_force(beta, gamma, U, U_star, n):
-    """F = D/U = β γ (U/U*)^n [N/m]: the dissipative force per unit length of contact line."""
+    """The dissipative force per unit length of contact line, F = D/U = β γ (U/U*)^n.
+
+    Parameters, Raises and units of the inputs as for :func:`dissipated_power`.
+
+    Returns
+    -------
+    float or ndarray
+        F [N/m].
+
+    Example
+    -------
+    >>> dissipative_force(0.5, 0.05, 1e-6, 1e-6, 0.5)
+    0.025
+    """
     b, gamma, U, U_star, n = _power_inputs(beta, gamma, U, U_star, n)
-    return _result("F", "beta gamma (U/U_star)^n", lambda: np.asarray(b) * gamma * np.divide(U, U_star) ** n,
+    return checked_result("F", "beta gamma (U/U_star)^n", lambda: np.asarray(b) * gamma * np.divide(U, U_star) ** n,
                    positive=False)
 
 
@@ -267,10 +450,29 @@ def dissipative_force(beta, gamma, U, U_star, n):
 
 @dataclasses.dataclass(frozen=True)
 class Experiment:
-    """One measurement, stored in SI floats: G [Pa], γ_s [N/m], H [m], U [m/s], λ [s], and
-    exactly one of γ [N/m] or θ_S [deg] (the other is derived, so both read back).
+    """One experiment, stored in SI floats; validated on construction.
 
-    Inputs may be floats or pint quantities; everything is validated on construction.
+    Parameters
+    ----------
+    G, gamma_s, H, U, relaxation_time : float or pint quantity
+        Shear modulus [Pa], solid surface energy [N/m], layer thickness [m], contact-line
+        speed [m/s] and relaxation time λ [s], each > 0.
+    gamma, theta_s : float or pint quantity, optional
+        Exactly one of the liquid surface tension γ [N/m] (0 < γ < 2γ_s) or the solid
+        angle θ_S [degrees] (in (0, 180)); the other is derived, so both read back.
+
+    Raises
+    ------
+    ValueError
+        If an input is out of its range, not a finite scalar or of the wrong dimension,
+        if not exactly one of ``gamma`` and ``theta_s`` is given, or if s or U* is not
+        representable in float64.
+
+    Example
+    -------
+    >>> e = Experiment(1e3, 0.036, 36e-6, 1e-6, 1e-3, theta_s=120.0)
+    >>> round(e.s, 12), e.U_star
+    (1.0, 0.036)
     """
 
     G: float
@@ -286,13 +488,13 @@ class Experiment:
             raise ValueError("give exactly one of gamma (liquid surface tension, N/m) or theta_s (degrees), "
                              f"got gamma={self.gamma!r}, theta_s={self.theta_s!r}")
         for name in ("G", "gamma_s", "H", "U", "relaxation_time"):
-            object.__setattr__(self, name, _scalar(name, _positive(name, getattr(self, name))))
+            object.__setattr__(self, name, scalar(name, positive(name, getattr(self, name))))
         if self.gamma is not None:
-            gamma = _scalar("gamma", _gamma(self.gamma, self.gamma_s))
+            gamma = scalar("gamma", _gamma(self.gamma, self.gamma_s))
             object.__setattr__(self, "gamma", gamma)
             object.__setattr__(self, "theta_s", theta_from_gamma(gamma, self.gamma_s))
         else:
-            theta = _scalar("theta_s", _theta(self.theta_s))
+            theta = scalar("theta_s", solid_angle_degrees(self.theta_s))
             object.__setattr__(self, "theta_s", theta)
             object.__setattr__(self, "gamma", gamma_from_theta(theta, self.gamma_s))
         # s and U* must be representable in float64: fail here, not on first use
@@ -310,94 +512,199 @@ class Experiment:
         return characteristic_speed(self.G, self.gamma_s, self.relaxation_time)
 
     def power(self, beta, n) -> float:
-        """D = β γ U (U/U*)^n [W/m] for this experiment."""
+        """D = β γ U (U/U*)^n [W/m] for this experiment (see :func:`dissipated_power`).
+
+        Parameters
+        ----------
+        beta : float
+            Dissipation factor β, >= 0.
+        n : float
+            Chasset–Thirion exponent, in [0, 1).
+
+        Returns
+        -------
+        float
+            D [W/m].
+        """
         return dissipated_power(beta, self.gamma, self.U, self.U_star, n)
 
     def force(self, beta, n) -> float:
-        """F = β γ (U/U*)^n [N/m] for this experiment."""
+        """F = β γ (U/U*)^n [N/m] for this experiment (see :func:`dissipative_force`).
+
+        Parameters
+        ----------
+        beta : float
+            Dissipation factor β, >= 0.
+        n : float
+            Chasset–Thirion exponent, in [0, 1).
+
+        Returns
+        -------
+        float
+            F [N/m].
+        """
         return dissipative_force(beta, self.gamma, self.U, self.U_star, n)
 
 
-@dataclasses.dataclass(frozen=True)
-class ForceResult:
-    """β at the experiment's (s, θ_S, n) and the dissipated power [W/m] and force [N/m]."""
-
-    beta: float
-    power: float
-    force: float
-    s: float
-    theta_s: float
-    U_star: float
-    n: float
-    experiment: Experiment
-    beta_result: object = dataclasses.field(default=None, repr=False, compare=False)  # the full BetaResult
-
-
-def force_at(G, gamma_s, H, U, relaxation_time, n, *, gamma=None, theta_s=None, model="neo-hookean", I_m=None,
-             resolution="default") -> ForceResult:
-    """Dissipated power and force per unit contact-line length for one experiment, in one call.
-
-    Builds the :class:`Experiment` (validating every input), solves the ridge and computes β
-    with :func:`softridge.beta.beta` at s = γ_s/(GH), θ_S and n ∈ (0, 1), then
-    D = β γ U (U/U*)^n and F = D/U. Example (5 µm film, 1 µm/s)::
-
-        force_at(1e3, 0.036, 5e-6, 1e-6, 1e-3, 0.5, theta_s=120.0).force   # N/m
-    """
-    exp = Experiment(G, gamma_s, H, U, relaxation_time, gamma=gamma, theta_s=theta_s)
-    n = _scalar("n", _exponent(n))
-    if n == 0.0:
-        raise ValueError("n (Chasset–Thirion exponent) must lie in the open interval (0, 1) for beta, got 0.0")
-    from .beta import beta as compute_beta  # lazy: JAX and the solver load only when needed
-    from .parameters import validate_parameters
-
-    validate_parameters(exp.s, exp.theta_s, model=model, I_m=I_m)
-    res = compute_beta(exp.s, exp.theta_s, n, model=model, I_m=I_m, resolution=resolution)
-    b = float(res.beta[0])
-    return ForceResult(beta=b, power=exp.power(b, n), force=exp.force(b, n), s=exp.s, theta_s=exp.theta_s,
-                       U_star=exp.U_star, n=n, experiment=exp, beta_result=res)
-
-
-# --------------------------------------------------------------------------- text with units
-
-
-def parse_length(value, unit: str):
-    """``value`` given in ``unit`` ("m", "mm", "um", "µm", "μm", "nm") → metres (float or array)."""
+def _length_factor(unit) -> float:
     factors = UNITS["length"]
     key = unit.strip() if isinstance(unit, str) else None
     if key not in factors:
         raise ValueError(f"unknown length unit {unit!r}; known: {', '.join(factors)}")
-    arr = to_si(_finite_real(value, "length value", "a real number or array"), factors[key])
+    return factors[key]
+
+
+def parse_length(value, unit: str):
+    """A length given in one of the thickness-column units of :data:`UNITS`, in metres.
+
+    Parameters
+    ----------
+    value : float or array_like
+        The length(s) in ``unit``; real and finite.
+    unit : str
+        "m", "mm", "um", "µm" (micro sign), "μm" (Greek mu) or "nm"; surrounding blanks
+        are ignored.
+
+    Returns
+    -------
+    float or ndarray
+        The length in metres, correctly rounded for the sub-units (36 um gives 36e-6).
+
+    Raises
+    ------
+    ValueError
+        If ``unit`` is not one of those units, or ``value`` is not a finite real number
+        (or array of them).
+
+    Example
+    -------
+    >>> parse_length(36.0, "um")
+    3.6e-05
+    """
+    factor = _length_factor(unit)
+    arr = np.asarray(_scale(_finite_real(value, "length value", "a real number or array"), factor), dtype=float)
     return float(arr) if arr.ndim == 0 else arr
 
 
-_NUMBER = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+def from_si(value, factor: float):
+    """A value in SI units expressed in a unit of SI factor ``factor``: the inverse of
+    :func:`parse_length`, e.g. metres in the thickness-column unit ``UNITS["length"][unit]``.
+
+    Parameters
+    ----------
+    value : float or array_like
+        The value(s) in SI units.
+    factor : float
+        The unit's factor to SI (1e-6 for um); > 0.
+
+    Returns
+    -------
+    float or ndarray
+        ``value`` / ``factor``, correctly rounded when ``factor`` or 1/``factor`` is an
+        integer (3.6e-05 m gives 36.0 um).
+
+    Example
+    -------
+    >>> from_si(3.6e-05, UNITS["length"]["um"])
+    36.0
+    """
+    out = _scale(value, 1.0 / factor)
+    return float(out) if np.ndim(out) == 0 else out
+
+
+# "<number> <unit>": the number as Python reads it (nan and inf too, reported as not finite)
+_NUMBER = re.compile(r"\s*([-+]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|(?i:nan|inf(?:inity)?)(?![^\W\d_])))"
+                     r"\s*(.*?)\s*$", re.DOTALL)
+
+
+def _kind_of(registry, unit) -> str | None:
+    """The key of :data:`_KINDS` whose dimension ``unit`` has (angles: those in radian), or None."""
+    if unit.dimensionless:  # pint counts angles as dimensionless: only radian multiples are angles
+        return "angle" if registry.get_root_units(unit)[1] == registry.radian else None
+    return next((k for k, (si, _) in _KINDS.items()
+                 if k != "angle" and registry.parse_units(si).dimensionality == unit.dimensionality), None)
+
+
+def _a(kind: str) -> str:
+    return f"{'an' if kind[0] in 'aeiou' else 'a'} {kind}"
+
+
+def _times(number: str, factor: float) -> float:
+    """float(``number``) × ``factor`` correctly rounded when ``factor`` or 1/``factor`` is a
+    short decimal (0.001, 1e-06, 0.0254, 60, …): exact decimal arithmetic, then one rounding."""
+    ctx = decimal.Context(prec=80)
+    for f, op in ((factor, ctx.multiply), (1.0 / factor, ctx.divide)):
+        short = decimal.Decimal(f"{f:.12g}")
+        if abs(float(short) - f) <= 1e-15 * f:
+            return float(op(decimal.Decimal(number), short))
+    return float(number) * factor
 
 
 def parse_quantity_string(text: str, kind: str | None = None) -> float:
-    """"1000 Pa", "36 mN/m", "120 deg", "1 um/s" … → the value in SI (Pa, N/m, s, m/s, m; degrees).
+    """A "<number> <unit>" text such as "1000 Pa", "36 mN/m", "120 deg" or "1 um/s", in SI.
 
-    ``kind`` (a key of :data:`UNITS`: "pressure", "surface energy", "time", "speed", "length",
-    "angle") restricts the accepted units; a unit is always required.
+    The unit is read by pint's application registry (:func:`pint.get_application_registry`),
+    so any unit pint knows is accepted: "um", "µm" (micro sign) and "μm" (Greek mu) are
+    micrometres, "deg" and "°" degrees, "J/m^2" equals "N/m".
+
+    Parameters
+    ----------
+    text : str
+        A number followed by a unit (blanks around and between them are optional).
+    kind : str, optional
+        "pressure", "surface energy", "time", "speed", "length" or "angle": the unit must
+        have that dimension (an angle is a multiple of the radian). None accepts any of them.
+
+    Returns
+    -------
+    float
+        The value in the SI unit of its kind: Pa, N/m, s, m/s, m, or degrees for angles.
+        Decimal prefixes are exact: "36 mN/m" gives 0.036, the float nearest 36/1000.
+
+    Raises
+    ------
+    ValueError
+        If ``text`` is not "<number> <unit>" or the unit is missing ("1000"), unknown or
+        of another dimension than ``kind`` (the message names both), if the number or
+        the SI value is not finite, or if ``kind`` is unknown.
+
+    Example
+    -------
+    >>> parse_quantity_string("36 mN/m", "surface energy")
+    0.036
+    >>> parse_quantity_string("120°", "angle")
+    120.0
     """
-    if kind is not None and not (isinstance(kind, str) and kind in UNITS):
-        raise ValueError(f"unknown kind {kind!r}; known: {', '.join(UNITS)}")
+    if kind is not None and not (isinstance(kind, str) and kind in _KINDS):
+        raise ValueError(f"unknown kind {kind!r}; known: {', '.join(_KINDS)}")
     m = _NUMBER.match(text) if isinstance(text, str) else None
     if m is None:
         raise ValueError(f"expected '<number> <unit>' (e.g. '1000 Pa'), got {text!r}")
-    number, unit = m.groups()
-    kinds = [kind] if kind is not None else list(UNITS)
-    if not unit:
-        si = _SI_UNIT[kind] if kind is not None else "Pa"
-        raise ValueError(f"{text!r} has no unit; write e.g. '{number} {si}'")
-    for k in kinds:
-        if unit in UNITS[k]:
-            value = to_si(float(number), UNITS[k][unit])
-            if not math.isfinite(value):
-                raise ValueError(f"{text!r} is not finite")
-            return value
-    if kind is not None:
-        other = [k for k in UNITS if unit in UNITS[k]]
-        what = f" (a {other[0]} unit)" if other else ""
-        raise ValueError(f"unit {unit!r}{what} in {text!r} is not a {kind} unit; known: {', '.join(UNITS[kind])}")
-    known = "; ".join(f"{k}: {', '.join(v)}" for k, v in UNITS.items())
-    raise ValueError(f"unknown unit {unit!r} in {text!r}; known units — {known}")
+    number, unit_text = m.groups()
+    if not math.isfinite(float(number)):
+        raise ValueError(f"{text!r} is not finite")
+    if not unit_text:
+        raise ValueError(f"{text!r} has no unit; write e.g. '{number} {_KINDS[kind or 'pressure'][0]}'")
+    wanted = (f"{_a(kind)} unit ({_KINDS[kind][1]})" if kind is not None
+              else "a unit of pressure, surface energy, time, speed, length or angle (e.g. Pa, mN/m, s, um/s, um, deg)")
+    import pint
+
+    registry = pint.get_application_registry()
+    try:
+        unit = registry.parse_units(unit_text)
+    except pint.UndefinedUnitError as exc:
+        raise ValueError(f"unknown unit {unit_text!r} in {text!r} ({exc}); expected {wanted}") from exc
+    except Exception as exc:  # pint's parser raises many types (TokenError, ValueError, ZeroDivisionError…)
+        raise ValueError(f"cannot read the unit {unit_text!r} in {text!r} ({type(exc).__name__}: {exc}); "
+                         f"expected {wanted}") from exc
+    found = _kind_of(registry, unit)
+    if found is None or (kind is not None and found != kind):
+        dim = "dimensionless" if unit.dimensionless else str(unit.dimensionality)
+        what = f"is {_a(found)} unit ({dim})" if found else ("is dimensionless" if unit.dimensionless
+                                                            else f"has dimension {dim}")
+        raise ValueError(f"unit {unit_text!r} in {text!r} {what} and is not {wanted}")
+    factor = registry.Quantity(1.0, unit).to(_KINDS[found][0]).magnitude
+    value = _times(number, factor)
+    if not math.isfinite(value):
+        raise ValueError(f"{text!r} is not finite in {_KINDS[found][0]} (overflow)")
+    return value

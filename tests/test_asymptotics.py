@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from softridge import asymptotics
+from softridge import asymptotics, tip
 from softridge import asymptotics as asy
 
 # Dimensional parameters, deliberately not 1, to exercise the unit conversion.
@@ -198,15 +198,16 @@ def test_travelling_wave_epsilon_reproduces_the_fold_map_law():
     returns eq. (epsilonasymptotic) near Φ = −2 (pipeline and prefactor check)."""
     import jax.numpy as jnp
 
-    from softridge.dissipation import _fields_on_line, _mirror_x, prefactor
+    from softridge.dissipation import _fields_on_line, _mirror_x
+    from softridge.kernel import PowerLaw
 
     theta, n, s = 120.0, 0.25, 1.0
-    pref = float(prefactor(s, 2.0 * np.cos(np.radians(theta) / 2.0), n))
+    pref = float(PowerLaw(n).prefactor(s, 2.0 * np.cos(np.radians(theta) / 2.0)))
     for d in (1e-3, 3e-3):
         X = np.concatenate([[0.0], (d / 8.0) * (16.0 / (d / 8.0)) ** (np.arange(320) / 319.0)])
         Xf = np.asarray(_mirror_x(jnp.asarray(X[None, :])))[0]
         C, Cinv = asymptotics.fold_map_metric(Xf, -d * np.ones_like(Xf), theta)
-        eps = -pref * np.asarray(_fields_on_line(jnp.asarray(Xf), C, Cinv, n)[2])
+        eps = -pref * np.asarray(_fields_on_line(jnp.asarray(Xf), C, Cinv, PowerLaw(n))[2])
         R, Phi = asymptotics.reference_polar(Xf, -d * np.ones_like(Xf))
         k = int(np.argmin(np.abs(np.asarray(Phi) + 2.0)))
         ref = float(asymptotics.epsilon_asymptotic(R[k], Phi[k], theta, n, s))
@@ -233,11 +234,11 @@ def test_compare_tip_on_a_solved_ridge(solve):
     the ratio is O(1) and approaches 1 towards the tip (the ridge nears the fold map), the
     radial exponent is −(1 + n) (default mesh: loose bounds; the note has the deep-tip numbers)."""
     sol = solve(1.0, 120.0, resolution="default")
-    c = asymptotics.compare_tip(sol, 0.25)
+    c = tip.compare_tip(sol, 0.25)
     assert np.all((c.ratio > 0.7) & (c.ratio < 1.05))
     assert c.ratio[:3].mean() > c.ratio[-3:].mean() + 0.05  # closer to the law nearer the tip
     assert abs(c.exponent - c.expected_exponent) < 0.1
     with pytest.raises(ValueError, match="Phi"):
-        asymptotics.compare_tip(sol, 0.25, Phi=0.5)
+        tip.compare_tip(sol, 0.25, Phi=0.5)
     with pytest.raises(ValueError, match="R must lie"):
-        asymptotics.compare_tip(sol, 0.25, R=[1e-7])
+        tip.compare_tip(sol, 0.25, R=[1e-7])

@@ -2,8 +2,6 @@
 and the refinement level re-entering the load path where the interpolated coarse
 solution is inadmissible on the finer mesh."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -11,16 +9,16 @@ from softridge import continuation as cont
 from softridge import ridge
 from softridge.assembly import discretize
 from softridge.linsolve import Factorization
-from softridge.material import make_material
-from softridge.parameters import validate_parameters
-from softridge.resolution import PRESETS, get_resolution, scene_mesh
+from softridge.materials import Gent, as_material
+from softridge.resolution import get_resolution, scene_mesh
+from softridge.scene import validate_parameters
 
 
 @pytest.fixture(scope="module")
 def scene():
     params = validate_parameters(1.0, 120.0, "neo-hookean", None)
     disc = discretize(scene_mesh(params, get_resolution("coarse")))
-    material = make_material("neo-hookean", None)
+    material = as_material("neo-hookean")
     return params, disc, material
 
 
@@ -69,10 +67,9 @@ def test_gent_near_its_limit_reenters_the_load_path(solve):
     iso = solve(1e3, 120.0, model="gent", I_m=3.0)
     restarts = iso.timings["level_restarts"]
     assert [r["level"] for r in restarts] == [1]
-    assert 0.0 < restarts[0]["start_load"] < iso.parameters.gamma_ratio
-    paper = dataclasses.replace(PRESETS["coarse"], name="coarse-paper", formulation="paper")
-    old = solve(1e3, 120.0, model="gent", I_m=3.0, resolution=paper)
-    assert old.timings["level_restarts"] == []
+    assert 0.0 < restarts[0]["start_load"] < iso.scene.gamma_ratio
+    old = solve(1e3, 120.0, material=Gent(3.0, formulation="paper"))
+    assert len(old.timings["level_restarts"]) == 0
     assert abs(iso.ridge_height - old.ridge_height) <= iso.error_estimate + old.error_estimate
     assert iso.tip_angle == pytest.approx(120.0, abs=0.5)
 

@@ -140,7 +140,7 @@ BAD = [
     (HEAD + "# model: mooney\n# theta_s: 120 deg\nGH/gamma_s,beta\n1,1\n",
      r"line 2, metadata field 'model': must be one of neo-hookean, gent"),
     (HEAD + "# I_m: 10\n# theta_s: 120 deg\nGH/gamma_s,beta\n1,1\n",
-     r"line 2, metadata field 'I_m': 'I_m' applies only to 'model: gent'"),
+     r"line 2, metadata field 'I_m': I_m applies only to model='gent'; leave it None for 'neo-hookean'"),
     (HEAD + "# model: gent\n# I_m: -3\n# theta_s: 120 deg\nGH/gamma_s,beta\n1,1\n",
      r"line 3, metadata field 'I_m': Gent's I_m must be finite and > 0"),
     (HEAD + "# n: 1.5\n# theta_s: 120 deg\nGH/gamma_s,beta\n1,1\n",

@@ -3,8 +3,8 @@ import pytest
 
 from softridge.element import EDGE_POINTS, EDGE_WEIGHTS, TRI_POINTS, TRI_WEIGHTS, p2_gradients, p2_values
 from softridge.mesh import graded_mesh, prolongate, refine
-from softridge.parameters import validate_parameters
 from softridge.resolution import PRESETS, ridge_width, scene_mesh
+from softridge.scene import validate_parameters
 
 
 @pytest.mark.parametrize("i,j", [(0, 0), (1, 0), (2, 1), (0, 3), (2, 2), (4, 0), (1, 3)])

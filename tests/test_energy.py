@@ -5,7 +5,7 @@ import pytest
 
 from softridge.assembly import discretize
 from softridge.energy import hessian_values, hessian_vector_product, residual, total_energy
-from softridge.material import Gent, NeoHookean
+from softridge.materials import Gent, NeoHookean
 from softridge.mesh import graded_mesh
 
 
@@ -13,7 +13,7 @@ def _disc():
     return discretize(graded_mesh(1e-3, 2.0, 2, np.array([0.5, 1.0, 2.0])))
 
 
-@pytest.mark.parametrize("mat", [NeoHookean(isochoric=False), NeoHookean(), Gent(I_m=5.0), Gent(5.0, False)],
+@pytest.mark.parametrize("mat", [NeoHookean(formulation="paper"), NeoHookean(), Gent(I_m=5.0), Gent(5.0, "paper")],
                          ids=["paper", "isochoric", "gent-isochoric", "gent-paper"])
 def test_rest_state_is_stress_free_at_the_rest_pressure(mat):
     """p = G for the paper's W, p = 0 for the isochoric one: both stress-free at rest."""
@@ -34,11 +34,11 @@ def test_rest_state_is_stress_free_at_the_rest_pressure(mat):
 def test_formulations_agree_on_volume_preserving_states():
     """Where det F = 1 exactly (a simple shear) the two discrete energies are the same W."""
     F = jnp.array([[1.0, 0.7], [0.0, 1.0]])
-    for iso, paper in ((NeoHookean(), NeoHookean(isochoric=False)), (Gent(4.0), Gent(4.0, False))):
+    for iso, paper in ((NeoHookean(), NeoHookean(formulation="paper")), (Gent(4.0), Gent(4.0, "paper"))):
         assert float(iso.energy_density(F, 0.3)) == pytest.approx(float(paper.energy_density(F, 0.3)), rel=1e-14)
     squeeze = jnp.diag(jnp.array([0.5, 1.0]))  # det F = 1/2: only the isochoric W charges the lost volume
     assert float(NeoHookean().energy_density(squeeze, 0.0)) > 0.0 > float(
-        NeoHookean(isochoric=False).energy_density(squeeze, 0.0))
+        NeoHookean(formulation="paper").energy_density(squeeze, 0.0))
     inverted = jnp.diag(jnp.array([-0.5, 1.0]))
     assert not np.isfinite(float(NeoHookean().energy_density(inverted, 0.0)))
     assert float(NeoHookean().strain_margin(inverted)) < 0.0
@@ -53,7 +53,7 @@ def test_derivatives_are_consistent():
     z = jnp.asarray(z)
     # a smooth direction: the FD test then probes the energy, not the tiny tip elements' curvature
     v = jnp.asarray(d.reduce(np.stack([np.cos(X) * Y, Y * X / (1 + X)], 1), rng.standard_normal(d.mesh.n_vertices)))
-    for mat in (NeoHookean(), NeoHookean(isochoric=False), Gent(I_m=5.0), Gent(5.0, False)):
+    for mat in (NeoHookean(), NeoHookean(formulation="paper"), Gent(I_m=5.0), Gent(5.0, "paper")):
         args = (d.arrays, mat, 3.0, 0.7)
         g = residual(z, *args, n_full=d.n_full)
         # gradient against a central difference of the energy

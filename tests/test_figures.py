@@ -15,7 +15,8 @@ import pytest
 
 from softridge import figures
 
-EXAMPLES = figures.FIGURES | figures.USER_EXAMPLES
+FIGURES = figures.registry()
+EXAMPLES = dict(FIGURES) | dict(figures.user_examples())
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +33,7 @@ def run(tmp_path_factory, cache):
     def _run(name):
         if name not in done:
             module = figures.load_example(name)
-            extra = {"cache_dir": cache} if name in figures.FIGURES else {}
+            extra = {"cache_dir": cache} if name in FIGURES else {}
             done[name] = (root / name, module.main(out=root / name, quick=True, **extra))
         return done[name]
 
@@ -50,17 +51,22 @@ def _leaves(value):
         yield value
 
 
-def test_registry_covers_the_papers_numerical_figures():
+def test_every_paper_figure_has_a_script():
+    assert tuple(FIGURES) == figures.PAPER_FIGURES
+    assert len({p.name for p in FIGURES.values()}) == len(FIGURES)  # one script per figure
+
+
+def test_registry_matches_the_papers_labels():
     tex = (figures.examples_dir().parent / ".." / "shared" / "paper" / "wetting_ridge_dissipation.tex").resolve()
-    labels = set(re.findall(r"\\label\{fig:(\w+)\}", tex.read_text())) if tex.is_file() else set(figures.FIGURES)
-    assert labels - {"sketch"} == set(figures.FIGURES)  # fig:sketch is a drawing, not a computation
-    for name, file in figures.FIGURES.items():
-        assert file == f"fig_{name}.py" and (figures.examples_dir() / file).is_file()
+    if not tex.is_file():
+        pytest.skip(f"the paper's source is not beside this checkout ({tex})")
+    labels = re.findall(r"\\label\{fig:(\w+)\}", tex.read_text())
+    assert tuple(x for x in labels if x != "sketch") == figures.PAPER_FIGURES  # fig:sketch is a drawing
 
 
 @pytest.mark.parametrize("name", list(EXAMPLES))
 def test_example_is_a_percent_notebook(name):
-    path = figures.examples_dir() / EXAMPLES[name]
+    path = EXAMPLES[name]
     nb = jupytext.read(path)
     assert nb.metadata["jupytext"]["text_representation"]["format_name"] == "percent"
     code = "\n".join(c.source for c in nb.cells if c.cell_type == "code")
@@ -68,7 +74,7 @@ def test_example_is_a_percent_notebook(name):
     assert sum(c.cell_type == "code" for c in nb.cells) >= 2 and markdown.startswith("# ")
     assert "def main(" in code and "softridge.enable_x64()" in code and '__name__ == "__main__"' in code
     assert re.search(r"eq\. \(?\w+", markdown), "markdown cells should cite the paper's equation labels"
-    if name in figures.FIGURES:
+    if name in FIGURES:
         assert f"Fig. {name}" in markdown
 
 
@@ -246,7 +252,7 @@ def test_notebook_cells_run_in_a_kernel_like_namespace(tmp_path, monkeypatch):
     import sys
     import types
 
-    nb = jupytext.read(figures.examples_dir() / figures.FIGURES["beta_lec_exp"])
+    nb = jupytext.read(FIGURES["beta_lec_exp"])
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv(figures.QUICK_ENV, "1")
     monkeypatch.setattr(sys, "argv", ["ipykernel_launcher.py", "-f", "/tmp/kernel-1234.json"])

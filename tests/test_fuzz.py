@@ -5,7 +5,8 @@ wrong types, numpy arrays where scalars go): a call either returns a finite resu
 raises a library error with a clear message —
 
 * ``ValueError`` whose message names the offending parameter,
-* ``softridge.SolverError``,
+* ``softridge.SolverError`` — only where the input makes it expected: a stand-in solve
+  raised it, or a scene lies where the solver is known to stop,
 * a ``TypeError`` the library raises deliberately ("<parameter> must be …"),
 
 never a low-level exception from numpy/JAX/Python (ZeroDivisionError, IndexError,
@@ -14,14 +15,16 @@ command line exits with 0, 2 (bad input) or 3 (solver failure), never with a tra
 
 Most tests corrupt one argument of a valid call at a time, so the error message must
 name exactly that argument. To stay fast, validation-only tests replace the expensive
-stage right after validation by a stand-in (`Reached` means "validation passed"); real
-computes all use one coarse solution (s = 1, θ_S = 120°) or its own mesh.
+stage right after validation by a stand-in (`Reached` means "validation passed"; then
+every argument must indeed be valid); real computes all use one coarse solution
+(s = 1, θ_S = 120°) or its own mesh, and a real coarse solve in that range must converge.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import numbers
 import os
 import re
 import sys
@@ -33,15 +36,22 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import softridge
-from softridge import asymptotics, differentiable, linear, units
+from softridge import asymptotics, differentiable, fit, linear, units
+from softridge.checks import validate_n
 from softridge.cli import main as cli_main
 from softridge.data import METADATA_KEYS, load_beta_data
-from softridge.dissipation import DEPTH_RANGE, Sampling, get_sampling, validate_n
-from softridge.parameters import validate_parameters
-from softridge.resolution import Resolution, get_resolution
+from softridge.dissipation import DEPTH_RANGE, Sampling, get_sampling
+from softridge.fit import LOSSES, METHODS, N_BOUNDS
+from softridge.materials import FORMULATIONS, MODELS, Gent, Material, NeoHookean, as_material
+from softridge.resolution import PRESETS, Resolution, get_resolution
+from softridge.scene import S_RANGE, Scene, as_scene, check_s, check_theta
+from softridge.solution import RidgeSolution
+from softridge.solver_cache import resolve_cache
+from softridge.tip import compare_tip
 
 BETA_MODULE = sys.modules["softridge.beta"]  # `softridge.beta` is the function
 RIDGE_MODULE = sys.modules["softridge.ridge"]
+FORCE_MODULE = sys.modules["softridge.force"]  # `softridge.force_at` is the function
 
 
 SCALE = int(os.environ.get("SOFTRIDGE_FUZZ_SCALE", "1"))  # e.g. 10 for a deeper (slower) run
@@ -79,13 +89,17 @@ def _names(message: str, names) -> bool:
     return any(re.search(rf"(?<!\w){re.escape(n)}(?!\w)", message) for n in names)
 
 
-def check(call, *names, result=lambda r: r):
+def check(call, *names, result=lambda r: r, solver_error=None):
     """Run ``call``. A library error must name one of ``names``; a return value, mapped by
-    ``result`` to numbers, must be finite. Anything else propagates and fails the test."""
+    ``result`` to numbers, must be finite. A `SolverError` is accepted only where
+    ``solver_error(err)`` says it is expected (by default never). Anything else propagates
+    and fails the test."""
     try:
         out = call()
     except softridge.SolverError as err:
-        assert str(err)
+        if solver_error is None:
+            raise
+        assert str(err) and solver_error(err), f"unexpected SolverError: {err}"
         return None
     except ValueError as err:
         assert _names(str(err), names), f"ValueError that names none of {names}: {err}"
@@ -113,53 +127,97 @@ def sol(solve):
     return solve(1.0, 120.0, resolution="coarse")
 
 
+STAND_IN = "fuzz stand-in"  # the messages of the stand-ins' SolverErrors start with it
+
+
+def _from_stand_in(err) -> bool:
+    return str(err).startswith(STAND_IN)
+
+
+class SolutionStandIn:
+    """`ridge.solution_for` without solving: the coarse (1, 120°, Neo-Hookean) scene is the
+    fixture's solution, any other scene fails with a SolverError. It records the scenes asked
+    for, which must be validated `Scene`s (the entry points validate before any solve)."""
+
+    def __init__(self, sol):
+        self.sol = sol
+        self.reset()
+
+    def reset(self):
+        """Forget the calls (the fixture is shared by a test's examples: call this first)."""
+        self.calls, self.failed = [], []
+
+    def __call__(self, scene, resolution="default", cache=None):
+        assert isinstance(scene, Scene), f"solution_for got {scene!r}, not a Scene"
+        res = get_resolution(resolution)
+        resolve_cache(cache)
+        self.calls.append(scene)
+        if scene == self.sol.scene and res == PRESETS["coarse"]:
+            return self.sol, "cached"
+        self.failed.append(scene)
+        raise softridge.SolverError(f"{STAND_IN}: scene not solved", {"suggestion": "none"})
+
+
 @pytest.fixture
 def no_solves(monkeypatch, sol):
-    """differentiable._solution without solving: the coarse (1, 120°) scene is the fixture's
-    solution, any other scene fails (NaN inside failures_as_nan(), else SolverError)."""
+    """The stand-in on every module that looks solutions up (differentiable, fit)."""
+    stand_in = SolutionStandIn(sol)
+    monkeypatch.setattr(differentiable, "solution_for", stand_in)
+    monkeypatch.setattr(fit, "solution_for", stand_in)
+    return stand_in
 
-    def fake(model, resolution, s, theta_s, I_m):
-        p = validate_parameters(float(s), float(theta_s), model, None if model == "neo-hookean" else float(I_m))
-        if (model, resolution, p.s, p.theta_s) == ("neo-hookean", "coarse", 1.0, 120.0):
-            return sol
-        if differentiable._FAIL_AS_NAN:
-            return None
-        raise softridge.SolverError("fuzz stand-in: scene not solved", {"suggestion": "none"})
 
-    monkeypatch.setattr(differentiable, "_solution", fake)
+def _material_names(value):
+    """The names a bad material argument may be reported under: a number there is Gent's
+    I_m (beta_value's slot), a string is the law's name (as ``model``)."""
+    return ("material", "I_m", "model") if isinstance(value, str) else ("material", "I_m")
+
+
+def _names_for(which, value):
+    return _material_names(value) if which == "material" else (which,)
 
 
 # --------------------------------------------------------------------------- solve_ridge, resolve_ridge
 
-SOLVE_BASE = ({"s": 1.0, "theta_s": 120.0, "model": "neo-hookean", "I_m": None, "resolution": "coarse"},
-              {"s": 300.0, "theta_s": 100.0, "model": "gent", "I_m": 10.0, "resolution": "default"})
+SOLVE_BASE = ({"s": 1.0, "theta_s": 120.0, "material": None, "model": "neo-hookean", "I_m": None,
+               "resolution": "coarse"},
+              {"s": 300.0, "theta_s": 100.0, "material": None, "model": "gent", "I_m": 10.0,
+               "resolution": "default"},
+              {"s": 1e-3, "theta_s": 60.0, "material": Gent(10.0, formulation="paper"), "model": None, "I_m": None,
+               "resolution": "fine"})
 
 
 @fuzz(200)
-@given(base=st.sampled_from(SOLVE_BASE), which=st.sampled_from(list(SOLVE_BASE[0]) + ["newton_options",
-                                                                                    "continuation_options"]),
-       value=adversarial())
+@given(base=st.sampled_from(SOLVE_BASE), which=st.sampled_from(list(SOLVE_BASE[0]) + [
+    "newton_options", "continuation_options", "initial_guess", "cache"]), value=adversarial())
 def test_solve_ridge_validates_before_compute(monkeypatch, base, which, value):
     monkeypatch.setattr(RIDGE_MODULE, "scene_mesh", _reached)
     kwargs = dict(base, **{which: value})
     try:
-        check(lambda: softridge.solve_ridge(**kwargs), which)
-    except Reached:  # accepted: then every parameter is in range
-        p = validate_parameters(kwargs["s"], kwargs["theta_s"], kwargs["model"], kwargs["I_m"])
-        assert 1e-8 <= p.s <= 1e5 and 0 < p.theta_s < 180
+        check(lambda: softridge.solve_ridge(**kwargs), *_names_for(which, value))
+    except Reached:  # accepted: then every parameter is valid
+        p = as_scene(kwargs["s"], kwargs["theta_s"], kwargs["material"], model=kwargs["model"], I_m=kwargs["I_m"])
+        assert S_RANGE[0] <= p.s <= S_RANGE[1] and 0 < p.theta_s < 180 and isinstance(p.material, Material)
+        get_resolution(kwargs["resolution"])
+        assert isinstance(kwargs.get("newton_options", softridge.NewtonOptions()), softridge.NewtonOptions)
+        assert isinstance(kwargs.get("continuation_options", softridge.ContinuationOptions()),
+                          softridge.ContinuationOptions)
+        assert kwargs.get("initial_guess") is None or isinstance(kwargs["initial_guess"], RidgeSolution)
+        resolve_cache(kwargs.get("cache"))
 
 
 @fuzz(3)
 @given(theta=st.floats(120.0, 179.9))
 def test_solve_ridge_coarse_results_are_finite(theta):
-    """Real coarse solves, θ_S ≥ 120° at s = 1 (the fixture's mesh: no new compilation)."""
+    """Real coarse solves, θ_S ≥ 120° at s = 1 (the fixture's mesh: no new compilation):
+    each must converge (no SolverError accepted) to finite fields."""
     res = check(lambda: softridge.solve_ridge(1.0, theta, resolution="coarse"), "theta_s",
                 result=lambda r: (r.ridge_height, r.tip_angle, r.error_estimate, r.displacement, r.pressure))
-    assert res is None or res.converged
+    assert res is not None and res.converged and res.theta_s == theta and res.resolution == "coarse"
 
 
-RESOLVE_BASE = {"s": 1.0, "theta_s": 120.0, "I_m": None, "max_halvings": 8,
-                "newton_options": softridge.NewtonOptions()}
+RESOLVE_BASE = {"s": 1.0, "theta_s": 120.0, "material": None, "I_m": None, "max_halvings": 8,
+                "newton_options": softridge.NewtonOptions(), "cache": None}
 
 
 @fuzz(120)
@@ -169,28 +227,38 @@ def test_resolve_ridge_validates_before_compute(monkeypatch, sol, which, value):
     kwargs = dict(RESOLVE_BASE, solution=sol)
     kwargs[which] = value
     try:
-        check(lambda: softridge.resolve_ridge(**kwargs), which)
-    except Reached:
-        pass
+        check(lambda: softridge.resolve_ridge(**kwargs), *_names_for(which, value))
+    except Reached:  # accepted: then every parameter is valid (the fixture is Neo-Hookean: no I_m)
+        assert kwargs["s"] is None or check_s(kwargs["s"]) > 0
+        assert kwargs["theta_s"] is None or 0 < check_theta(kwargs["theta_s"]) < 180
+        assert kwargs["I_m"] is None
+        assert kwargs["material"] is None or isinstance(as_material(kwargs["material"]), NeoHookean)
+        assert isinstance(kwargs["newton_options"], softridge.NewtonOptions)
+        assert isinstance(kwargs["max_halvings"], numbers.Integral) and kwargs["max_halvings"] >= 0
+        resolve_cache(kwargs["cache"])
 
 
 @fuzz(3)
 @given(s=st.floats(0.95, 1.05), theta=st.floats(118.0, 122.0))
 def test_resolve_ridge_small_steps_are_finite(sol, s, theta):
-    check(lambda: softridge.resolve_ridge(sol, s=s, theta_s=theta), "s", "theta_s",
-          result=lambda r: (r.ridge_height, r.tip_angle, r.displacement))
+    """Small warm steps from the fixture must converge (no SolverError accepted)."""
+    r = check(lambda: softridge.resolve_ridge(sol, s=s, theta_s=theta), "s", "theta_s",
+              result=lambda r: (r.ridge_height, r.tip_angle, r.displacement))
+    assert r is not None and r.converged and (r.s, r.theta_s) == (s, theta) and r.mesh is sol.mesh
 
 
 # --------------------------------------------------------------------------- β, fields, tip
 
 
-BETA_BASE = {"s": 1.0, "theta_s": 120.0, "n": 0.25, "model": "neo-hookean", "I_m": None, "resolution": "coarse",
-             "sampling": None}
+BETA_BASE = {"s": 1.0, "theta_s": 120.0, "n": 0.25, "material": None, "model": "neo-hookean", "I_m": None,
+             "resolution": "coarse", "sampling": None, "cache": None}
 
 
-def _validating_solve(s, theta_s, model="neo-hookean", I_m=None, resolution="default", **kwargs):
-    validate_parameters(s, theta_s, model, I_m)
+def _validating_solve(scene, resolution="default", cache=None):
+    """Stand-in of `solve_ridge` as `beta` calls it: a validated Scene, then the solve's own checks."""
+    assert isinstance(scene, Scene), f"beta passed {scene!r}, not a Scene"
     get_resolution(resolution)
+    resolve_cache(cache)
     raise Reached
 
 
@@ -205,10 +273,14 @@ def test_beta(monkeypatch, sol, which, value, given_solution, several):
         kwargs["solution"] = sol
     kwargs[which] = value
     try:
-        res = check(lambda: softridge.beta(**kwargs), which,
+        res = check(lambda: softridge.beta(**kwargs), *_names_for(which, value),
                     result=lambda r: (r.beta, r.beta_linear, r.beta_hat_inf, r.error_estimate,
                                       [list(p.values()) for p in r.error_parts]))
-    except Reached:
+    except Reached:  # accepted up to the solve: then every argument is valid
+        assert kwargs.get("solution") is None
+        as_scene(kwargs["s"], kwargs["theta_s"], kwargs["material"], model=kwargs["model"], I_m=kwargs["I_m"])
+        assert all(0 < validate_n(v) < 1 for v in np.atleast_1d(np.asarray(kwargs["n"], dtype=object)))
+        assert kwargs["sampling"] is None or get_sampling(kwargs["sampling"])
         return
     if res is not None:  # dissipation is positive, up to the discretisation error (n → 0: β → 0)
         assert len(res.beta) >= 1 and all(b > 0 or abs(b) <= e for b, e in zip(res.beta, res.error_estimate,
@@ -216,27 +288,38 @@ def test_beta(monkeypatch, sol, which, value, given_solution, several):
 
 
 @fuzz(100)
-@given(which=st.sampled_from(["s", "theta_s", "n", "I_m", "model", "resolution", "sampling"]), value=adversarial(),
-       height=st.booleans())
+@given(which=st.sampled_from(["s", "theta_s", "n", "material", "I_m", "model", "resolution", "sampling", "cache"]),
+       value=adversarial(), height=st.booleans())
 def test_beta_value_and_ridge_height_value(no_solves, which, value, height):
-    """beta_value / ridge_height_value: a scene other than the fixture's raises SolverError
-    (as itself, not wrapped by jax.pure_callback); the fixture's scene is computed for real."""
+    """beta_value / ridge_height_value: a scene other than the fixture's raises the stand-in's
+    SolverError (as itself, not wrapped by jax.pure_callback); the fixture's scene is computed
+    for real. A bad argument is rejected before any solve."""
+    no_solves.reset()
     if height and which in ("n", "sampling"):
         which = "s"
-    kwargs = {"s": 1.0, "theta_s": 120.0, "I_m": None, "model": None, "resolution": "coarse"}
+    kwargs = {"s": 1.0, "theta_s": 120.0, "material": None, "I_m": None, "model": None, "resolution": "coarse",
+              "cache": None}
     if not height:
         kwargs |= {"n": 0.25, "sampling": None}
     kwargs[which] = value
     fn = softridge.ridge_height_value if height else softridge.beta_value
-    check(lambda: float(fn(**kwargs)), which)
+    raised = []
+    out = check(lambda: float(fn(**kwargs)), *_names_for(which, value),
+                solver_error=lambda err: raised.append(err) or _from_stand_in(err))
+    if out is not None:  # computed: from the fixture's solution
+        assert no_solves.calls and not no_solves.failed
+    elif raised:  # the stand-in refused a scene the call had validated
+        assert no_solves.failed and no_solves.failed[-1] != no_solves.sol.scene
+    else:  # rejected: before any solve
+        assert not no_solves.calls
 
 
 @fuzz(40)
-@given(which=st.sampled_from(["solution", "n", "depths", "sampling"]),
+@given(which=st.sampled_from(["solution", "n", "depths", "sampling", "cache"]),
        value=st.one_of(adversarial(), st.lists(st.floats(DEPTH_RANGE[0], 1.0), min_size=1, max_size=2)),
        depths=st.one_of(st.none(), st.lists(st.floats(DEPTH_RANGE[0], 1.0), min_size=1, max_size=2)))
 def test_dissipation_fields(sol, which, value, depths):
-    kwargs = {"solution": sol, "n": 0.25, "depths": depths, "sampling": "coarse", which: value}
+    kwargs = {"solution": sol, "n": 0.25, "depths": depths, "sampling": "coarse", "cache": None, which: value}
     if which == "depths" and isinstance(value, list) and len(value) > 2:
         kwargs["depths"] = value[:2]  # one compilation per line count: keep to 1 or 2 lines
     check(lambda: softridge.dissipation_fields(**kwargs), which,
@@ -245,14 +328,15 @@ def test_dissipation_fields(sol, which, value, depths):
 
 @pytest.mark.filterwarnings("ignore:Polyfit may be poorly conditioned")  # R drawn with repeated values
 @fuzz(25)
-@given(which=st.sampled_from(["solution", "n", "R", "Phi", "sampling"]),
+@given(which=st.sampled_from(["solution", "n", "R", "Phi", "sampling", "cache"]),
        value=st.one_of(adversarial(), st.lists(st.floats(1e-3, 0.5), min_size=1, max_size=2)),
        Phi=st.floats(-3.0, -0.2))
 def test_compare_tip(sol, which, value, Phi):
-    kwargs = {"solution": sol, "n": 0.25, "R": [3e-3, 1e-2], "Phi": Phi, "sampling": "coarse", which: value}
+    kwargs = {"solution": sol, "n": 0.25, "R": [3e-3, 1e-2], "Phi": Phi, "sampling": "coarse", "cache": None,
+              which: value}
     if isinstance(kwargs["R"], list) and len(kwargs["R"]) > 2:
         kwargs["R"] = kwargs["R"][:2]
-    c = check(lambda: asymptotics.compare_tip(**kwargs), which,
+    c = check(lambda: compare_tip(**kwargs), which,
               result=lambda c: (c.R, c.epsilon, c.epsilon_asymptotic, c.ratio, c.n))
     if c is not None and c.R.size > 1 and len(set(c.R.tolist())) > 1:
         assert math.isfinite(c.exponent)
@@ -261,10 +345,9 @@ def test_compare_tip(sol, which, value, Phi):
 # --------------------------------------------------------------------------- fit (validation only)
 
 
-FIT_BASE = {"data": ([1.0, 2.0, 4.0], [0.3, 0.35, 0.4]), "fit": ("n",), "theta_s": 120.0, "model": None,
-            "n": 0.5, "I_m": None, "amplitude": 1.0, "resolution": "coarse", "max_iterations": 5, "tol": 1e-6,
-            "method": "levenberg-marquardt"}
-EVALUATION_FAILED = "fit: the model cannot be evaluated"
+FIT_BASE = {"data": ([2.0, 4.0, 8.0], [0.3, 0.35, 0.4]), "fit": ("n",), "theta_s": 120.0, "material": None,
+            "model": None, "n": 0.5, "I_m": None, "amplitude": 1.0, "resolution": "coarse", "max_iterations": 5,
+            "tol": 1e-6, "loss": "linear", "f_scale": 1.0, "method": "trf", "cache": None}
 
 
 def _data_values():
@@ -273,13 +356,58 @@ def _data_values():
                      st.tuples(st.just([1.0, 2.0]), st.just([0.3, 0.4]), arrays))
 
 
+def _fit_names(which, value):
+    if which == "data":  # messages name the data ("data: …", "data row 3: beta …")
+        return ("data",)
+    return _names_for(which, value)
+
+
 @fuzz(80)
 @given(which=st.sampled_from(list(FIT_BASE)), value=adversarial(), data=_data_values())
 def test_fit_beta_validates_arguments(no_solves, which, value, data):
-    """No scene solves (stand-in): a valid call ends in 'the model cannot be evaluated'."""
+    """No scene other than the fixture's solves (stand-in). A bad argument is rejected,
+    naming it, before any solve; a valid call reaches the solves and the stand-in's
+    SolverError at the starting values propagates as itself (a fit from the fixture's
+    scene alone must return finite estimates)."""
+    no_solves.reset()
     kwargs = dict(FIT_BASE, **{which: data if which == "data" else value})
-    out = check(lambda: softridge.fit_beta(**kwargs), which, EVALUATION_FAILED)
-    assert out is None  # nothing can be fitted without solves
+    raised = []
+    out = check(lambda: softridge.fit_beta(**kwargs), *_fit_names(which, value),
+                solver_error=lambda err: raised.append(err) or _from_stand_in(err),
+                result=lambda r: (list(r.estimates.values()), r.loss, r.beta_fit))
+    if not no_solves.calls:  # rejected before any solve
+        assert out is None and not raised
+        return
+    # reached the solves: every argument was valid
+    scene = no_solves.calls[0]
+    assert scene.theta_s == check_theta(kwargs["theta_s"]) and S_RANGE[0] <= scene.s <= S_RANGE[1]
+    assert kwargs["method"] in METHODS and kwargs["loss"] in LOSSES and get_resolution(kwargs["resolution"])
+    assert 0 < validate_n(kwargs["n"]) < 1
+    if raised:  # at the starting values, by the stand-in, for a scene it does not solve
+        assert out is None and no_solves.failed and no_solves.failed[-1] != no_solves.sol.scene
+    else:  # every data point is the fixture's scene
+        assert out is not None and not no_solves.failed and set(no_solves.calls) == {no_solves.sol.scene}
+        assert N_BOUNDS[0] <= out.estimates["n"] <= N_BOUNDS[1]
+
+
+@fuzz(3)
+@given(beta=st.lists(st.floats(0.05, 2.0), min_size=2, max_size=3), with_err=st.booleans(),
+       which=st.sampled_from(["n", "amplitude"]), loss=st.sampled_from(LOSSES), method=st.sampled_from(METHODS),
+       n=st.floats(0.1, 0.9))
+def test_fit_beta_runs_on_the_fixture_scene(no_solves, beta, with_err, which, loss, method, n):
+    """Every data point at the fixture's scene: the stand-in serves the solution, the fit
+    runs for real (β and its exact Jacobian) and must return finite, in-bound estimates."""
+    no_solves.reset()
+    data = ([1.0] * len(beta), beta) + (([0.1 * b for b in beta],) if with_err else ())
+    r = check(lambda: softridge.fit_beta(data, fit=(which,), theta_s=120.0, n=n, resolution="coarse",
+                                         max_iterations=3, loss=loss, method=method), "fit",
+              result=lambda r: (list(r.estimates.values()), r.loss, r.beta_fit, list(r.standard_errors.values())))
+    assert r is not None and r.fitted == (which,) and r.model == "neo-hookean" and r.robust_loss == loss
+    assert not no_solves.failed and set(no_solves.calls) == {no_solves.sol.scene}
+    assert N_BOUNDS[0] <= r.estimates["n"] <= N_BOUNDS[1] and r.estimates["amplitude"] > 0
+    assert (which == "n" or r.estimates["n"] == n) and (which == "amplitude" or r.estimates["amplitude"] == 1.0)
+    assert r.evaluations >= 1 and r.cold_solves == r.warm_solves == 0
+    assert r.beta_fit.shape == (len(beta),) and np.all(r.beta_fit > 0)
 
 
 # --------------------------------------------------------------------------- linear theory, tip asymptotics
@@ -357,20 +485,26 @@ def test_experiment(which, value, by_gamma):
 @given(which=st.sampled_from(list(EXPERIMENT) + ["n", "gamma", "theta_s", "model", "I_m", "resolution"]),
        value=adversarial())
 def test_force_at(monkeypatch, which, value):
-    def beta_stub(s, theta_s, n, model="neo-hookean", I_m=None, *, resolution="default", **kwargs):
-        validate_parameters(s, theta_s, model, I_m)
+    calls = []
+
+    def beta_stub(scene, n=None, resolution="default", **kwargs):  # as force_at calls `beta`
+        assert isinstance(scene, Scene), f"force_at passed {scene!r}, not a Scene"
         get_resolution(resolution)
-        validate_n(n)
+        calls.append((scene, validate_n(n)))
         return types.SimpleNamespace(beta=(0.3,))
 
-    monkeypatch.setattr(BETA_MODULE, "beta", beta_stub)
+    monkeypatch.setattr(FORCE_MODULE, "compute_beta", beta_stub)
     kwargs = dict(EXPERIMENT, n=0.5, theta_s=120.0, resolution="coarse")
     kwargs[which] = value
     if which == "gamma" and value is not None:
         kwargs["theta_s"] = None  # one of the two
     names = (which, "s (= γ_s/(GH))", "U", "U_star") if which in EXPERIMENT else (which,)
-    check(lambda: units.force_at(**kwargs), *names,
-          result=lambda r: (r.beta, r.power, r.force, r.s, r.theta_s, r.U_star, r.n))
+    r = check(lambda: softridge.force_at(**kwargs), *names,
+              result=lambda r: (r.beta, r.power, r.force, r.s, r.theta_s, r.U_star, r.n))
+    if r is not None:  # β of the experiment's scene, and D = β γ U (U/U*)^n from it
+        (scene, n), = calls
+        assert (scene.s, scene.theta_s, n) == (r.s, r.theta_s, r.n) and r.beta == 0.3
+        assert r.power == r.experiment.power(0.3, n) and r.force == r.experiment.force(0.3, n)
 
 
 @fuzz(100)
@@ -476,6 +610,67 @@ def test_resolution_constructor(which, value):
         assert 0 < r.width_factor < math.inf and 0 < r.tip_fraction < 1 and get_resolution(r) is r
 
 
+MATERIAL_BASE = ({"material": None, "model": "gent", "I_m": 10.0, "formulation": "isochoric"},
+                 {"material": None, "model": None, "I_m": None, "formulation": "paper"},
+                 {"material": "gent", "model": None, "I_m": 3.0, "formulation": None},
+                 {"material": NeoHookean(), "model": None, "I_m": None, "formulation": "paper"})
+
+
+def _law(kwargs):
+    """The law a valid as_material call means."""
+    m, model = kwargs["material"], kwargs["model"]
+    if isinstance(m, Material):
+        return type(m)
+    name = m if isinstance(m, str) else model
+    return softridge.materials.MATERIALS[name or ("gent" if kwargs["I_m"] is not None else "neo-hookean")]
+
+
+CONSTRUCTOR_ARGUMENTS = {"as_material": ("material", "model", "I_m", "formulation"),
+                         "as_scene": ("s", "theta_s", "material", "model", "I_m", "formulation"),
+                         "Scene": ("s", "theta_s", "I_m", "formulation")}  # the law built from I_m, formulation
+
+
+@fuzz(200)
+@given(base=st.sampled_from(MATERIAL_BASE), via=st.sampled_from(list(CONSTRUCTOR_ARGUMENTS)), data=st.data(),
+       value=adversarial())
+def test_material_and_scene_constructors(base, via, data, value):
+    """as_material, as_scene and Scene (a law constructed unchecked, then validated by the
+    Scene) name the offending argument; a value they return is a checked material."""
+    which = data.draw(st.sampled_from(CONSTRUCTOR_ARGUMENTS[via]))
+    kwargs = dict(base, s=1.0, theta_s=120.0)
+    kwargs[which] = value
+    names = _names_for(which, value)
+    if via == "as_material":
+        m = check(lambda: as_material(kwargs["material"], model=kwargs["model"], I_m=kwargs["I_m"],
+                                      formulation=kwargs["formulation"]), *names,
+                  result=lambda m: list(m.parameters.values()))
+    else:
+        if via == "as_scene":
+            def build():
+                return as_scene(kwargs["s"], kwargs["theta_s"], kwargs["material"], model=kwargs["model"],
+                                I_m=kwargs["I_m"], formulation=kwargs["formulation"])
+        else:
+            law = Gent(kwargs["I_m"]) if kwargs["I_m"] is not None else NeoHookean()
+            if kwargs["formulation"] is not None:
+                law = type(law)(**law.parameters, formulation=kwargs["formulation"])
+
+            def build():
+                return Scene(kwargs["s"], kwargs["theta_s"], law)
+        sc = check(build, *names,
+                   result=lambda sc: (sc.s, sc.theta_s, sc.gamma_ratio, list(sc.material.parameters.values())))
+        if sc is None:
+            return
+        assert S_RANGE[0] <= sc.s <= S_RANGE[1] and 0 < sc.theta_s < 180 and sc.model in MODELS
+        assert Scene.from_dict(sc.to_dict()) == sc  # a checked scene reads back
+        m = sc.material
+    if m is not None:
+        assert isinstance(m, Material) and m.formulation in FORMULATIONS and m.checked() == m
+        assert all(isinstance(v, float) and 0 < v < math.inf for v in m.parameters.values())
+        assert kwargs["formulation"] is None or m.formulation == kwargs["formulation"]
+        if via != "Scene":
+            assert isinstance(m, _law(kwargs))
+
+
 @fuzz(60)
 @given(value=adversarial())
 def test_preset_lookup(value):
@@ -487,9 +682,11 @@ def test_preset_lookup(value):
 
 _VALUE = st.one_of(st.sampled_from(["1", "120", "0.5", "0.25", "1e5", "1e-9", "0", "-1", "nan", "inf", "-inf", "1e400",
                                     "x", "", "neo-hookean", "gent", "coarse", "fine", "n,I_m", "n", "amplitude",
-                                    "lbfgs", "3000"]),
+                                    "lbfgs", "levenberg-marquardt", "trf", "dogbox", "huber", "soft_l1",
+                                    "3000"]),
                    st.floats(allow_nan=False, allow_infinity=False).map(repr))
-_FLAGS = ("--s", "--theta", "--n", "--model", "--Im", "--resolution", "--fit", "--n0", "--Im0", "--method", "--bogus")
+_FLAGS = ("--s", "--theta", "--n", "--model", "--Im", "--resolution", "--fit", "--n0", "--Im0", "--method", "--loss",
+          "--bogus")
 
 
 @st.composite
@@ -537,15 +734,15 @@ def beta_result(sol):
 def test_cli_fuzz(monkeypatch, capsys, sol, beta_result, cli_files, no_solves):
     files, out_under_file = cli_files
 
-    def ridge_stub(s, theta_s, model="neo-hookean", I_m=None, resolution="default", **kwargs):
-        p = validate_parameters(s, theta_s, model, I_m)
+    def ridge_stub(scene, resolution="default", **kwargs):  # as the command line calls them: a Scene
+        assert isinstance(scene, Scene), f"the command line passed {scene!r}, not a Scene"
         get_resolution(resolution)
-        if p.s > 1000:
-            raise softridge.SolverError("fuzz stand-in failure", {"level": 0, "residual_history": [1.0]})
+        if scene.s > 1000:
+            raise softridge.SolverError(f"{STAND_IN} failure", {"level": 0, "residual_history": [1.0]})
         return sol
 
-    def beta_stub(s, theta_s, n, model="neo-hookean", I_m=None, *, resolution="default", **kwargs):
-        ridge_stub(s, theta_s, model, I_m, resolution)
+    def beta_stub(scene, n=None, resolution="default", **kwargs):
+        ridge_stub(scene, resolution)
         [validate_n(v) for v in np.atleast_1d(n)]
         return beta_result
 
@@ -565,9 +762,40 @@ def test_cli_fuzz(monkeypatch, capsys, sol, beta_result, cli_files, no_solves):
         assert "Traceback" not in err and "Traceback" not in out, (argv, err)
         if code == 2 and not exited:
             assert err.startswith("softridge: error: "), (argv, err)
-        if code == 3:
-            assert "solver failed" in err, (argv, err)
+        if code == 3:  # only where a stand-in refused the scene
+            assert "solver failed" in err and STAND_IN in err, (argv, err)
         if code == 0 and not exited and "--json" in argv:
             json.loads(out.strip().splitlines()[-1])
 
     run()
+
+
+# --------------------------------------------------------------------------- findings
+
+FIT_DATA = ([2.0, 4.0], [0.3, 0.4])
+ARRAY = np.array([0.5, 0.7])  # `==` against a name is elementwise: its truth value is ambiguous
+FINDINGS = {  # inputs the properties above found to escape as low-level errors (the library must reject them)
+    "I_m an int beyond the float range": (lambda: as_material(I_m=10**400), ("I_m",)),
+    "formulation an array": (lambda: as_material(formulation=ARRAY), ("formulation",)),
+    "formulation an array for a material": (lambda: as_material(NeoHookean(), formulation=ARRAY), ("formulation",)),
+    "model an array beside a material name": (lambda: as_material("gent", model=ARRAY, I_m=10.0),
+                                              ("model", "material")),
+    "fit: model an array": (lambda: softridge.fit_beta(FIT_DATA, fit=("n",), theta_s=120.0, model=ARRAY),
+                            ("model",)),
+    "fit: loss an array": (lambda: softridge.fit_beta(FIT_DATA, fit=("n",), theta_s=120.0, loss=ARRAY), ("loss",)),
+    "fit: method an array": (lambda: softridge.fit_beta(FIT_DATA, fit=("n",), theta_s=120.0, method=ARRAY),
+                             ("method",)),
+    "fit: n in (0, 1) outside the fit's bounds": (
+        lambda: softridge.fit_beta(FIT_DATA, fit=("n",), theta_s=120.0, n=1e-8, resolution="coarse"), ("n",)),
+    "fit: tol below the machine epsilon": (
+        lambda: softridge.fit_beta(FIT_DATA, fit=("n",), theta_s=120.0, tol=1e-300, resolution="coarse"), ("tol",)),
+}
+
+
+@pytest.mark.parametrize("name", list(FINDINGS))
+def test_fuzz_findings(no_solves, name):
+    """Each a minimal reproducer of a failure the fuzzing found: rejected naming the
+    argument (or, for a fit, accepted up to the stand-in's SolverError)."""
+    no_solves.reset()
+    call, names = FINDINGS[name]
+    check(call, *names, solver_error=_from_stand_in)

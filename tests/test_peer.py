@@ -14,7 +14,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 import bench_peer  # noqa: E402
 
 from softridge.assembly import discretize  # noqa: E402
-from softridge.material import NeoHookean  # noqa: E402
+from softridge.materials import NeoHookean  # noqa: E402
 from softridge.mesh import graded_mesh  # noqa: E402
 from softridge.newton import newton  # noqa: E402
 from softridge.ridge import newton_problem  # noqa: E402
@@ -48,7 +48,7 @@ def test_same_ridge_height_at_small_load(small):
     assert ok
     disc = discretize(mesh)
     rest = disc.reduce(np.zeros((mesh.n_nodes, 2)), np.ones(mesh.n_vertices))  # p = G
-    z, st, _ = newton(newton_problem(disc, NeoHookean(isochoric=False), bench_peer.S, load), rest)
+    z, st, _ = newton(newton_problem(disc, NeoHookean(formulation="paper"), bench_peer.S, load), rest)
     assert st.converged
     h_sr = z[int(disc.arrays.tip_uy)]
     assert abs(x[problem.tip_uy] - h_sr) <= 1e-10 * abs(h_sr)

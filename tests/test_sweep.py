@@ -112,11 +112,11 @@ def test_failures_are_recorded_or_raised_and_cached(monkeypatch, tmp_path):
 
     real, calls = ridge.solve_ridge, []
 
-    def flaky(s, *args, **kwargs):
-        calls.append(s)
-        if s == S[1]:
-            raise SolverError("synthetic failure", {"s": s})
-        return real(s, *args, **kwargs)
+    def flaky(scene, *args, **kwargs):  # the sweep hands each scene over as a Scene
+        calls.append(scene.s)
+        if scene.s == S[1]:
+            raise SolverError("synthetic failure", {"s": scene.s})
+        return real(scene, *args, **kwargs)
 
     monkeypatch.setattr(ridge, "solve_ridge", flaky)
     ds = softridge.sweep(S[:2], THETA, outputs="ridge_height", resolution="coarse", workers=1, progress=False,

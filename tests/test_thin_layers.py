@@ -2,7 +2,6 @@
 self-similar profile, the collapse of h_r γ_s/γ over θ_S, and why the isochoric
 formulation is needed there."""
 
-import dataclasses
 
 import jax.numpy as jnp
 import numpy as np
@@ -10,7 +9,7 @@ import pytest
 
 import softridge
 from softridge import linear
-from softridge.resolution import PRESETS
+from softridge.materials import NeoHookean
 
 S_THIN = (100.0, 1e3, 1e4)
 
@@ -76,9 +75,8 @@ def _det_F_range(sol):
 def test_isochoric_form_keeps_incompressibility_on_thin_layers(solve):
     """s = 1e3: both formulations converge to the same h_r, but the paper's W lets det F
     drift much further from 1 at the quadrature points (what stalls it at larger s)."""
-    paper = dataclasses.replace(PRESETS["coarse"], name="coarse-paper", formulation="paper")
-    iso, old = solve(1e3, 120.0), solve(1e3, 120.0, resolution=paper)
-    assert iso.formulation == "isochoric" and old.formulation == "paper"
+    iso, old = solve(1e3, 120.0), solve(1e3, 120.0, material=NeoHookean(formulation="paper"))
+    assert iso.material.formulation == "isochoric" and old.material.formulation == "paper"
     assert iso.ridge_height == pytest.approx(old.ridge_height, abs=iso.error_estimate + old.error_estimate)
     lo_iso, hi_iso = _det_F_range(iso)
     lo_old, hi_old = _det_F_range(old)
@@ -89,7 +87,6 @@ def test_isochoric_form_keeps_incompressibility_on_thin_layers(solve):
 def test_formulations_agree_at_s_1(solve):
     """At s = 1 the two discretisations converge to the same ridge within their error estimates."""
     iso = solve(1.0, 120.0, resolution="default")
-    paper = softridge.solve_ridge(1.0, 120.0, resolution=dataclasses.replace(
-        PRESETS["default"], name="default-paper", formulation="paper"))
+    paper = softridge.solve_ridge(1.0, 120.0, NeoHookean(formulation="paper"), resolution="default")
     assert abs(iso.ridge_height - paper.ridge_height) <= iso.error_estimate + paper.error_estimate
     assert jnp.isfinite(iso.pressure).all()

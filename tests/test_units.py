@@ -2,21 +2,26 @@
 
 import ast
 import dataclasses
+import decimal
 import importlib
 import math
 import pathlib
+import subprocess
+import sys
 import types
 
 import numpy as np
 import pytest
 
 from softridge import units
+from softridge.force import force_at
 from softridge.units import (
+    UNITS,
     Experiment,
     characteristic_speed,
     dissipated_power,
     dissipative_force,
-    force_at,
+    from_si,
     gamma_from_theta,
     parse_length,
     parse_quantity_string,
@@ -103,11 +108,19 @@ def test_bad_inputs_name_the_parameter(call, match):
         call()
 
 
-def test_units_module_never_imports_pint():
+def test_units_module_imports_pint_only_inside_functions():
     tree = ast.parse(pathlib.Path(units.__file__).read_text(encoding="utf-8"))
-    imported = [a.name for node in ast.walk(tree) if isinstance(node, ast.Import) for a in node.names]
-    imported += [node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom) and node.module]
-    assert not any(name.split(".")[0] == "pint" for name in imported)
+    top = [a.name for node in tree.body if isinstance(node, ast.Import) for a in node.names]
+    top += [node.module for node in tree.body if isinstance(node, ast.ImportFrom) and node.module]
+    assert not any(name.split(".")[0] == "pint" for name in top)
+    inner = [a.name for node in ast.walk(tree) if isinstance(node, ast.Import) for a in node.names]
+    assert "pint" in inner  # the text parser and quantity inputs do use pint, lazily
+
+
+def test_importing_units_does_not_import_pint():
+    code = "import sys, softridge.units; print('pint' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
+    assert out.stdout.strip() == "False"
 
 
 # --------------------------------------------------------------------------- pint
@@ -156,6 +169,28 @@ def test_pint_wrong_dimension(ureg, call, match):
         call(ureg.Quantity)
 
 
+def test_pint_sub_units_are_correctly_rounded(ureg):
+    Q = ureg.Quantity
+    exp = Experiment(Q(1, "kPa"), Q(36, "mN/m"), Q(36, "um"), Q(1, "um/s"), Q(1, "ms"), gamma=Q(50, "mN/m"))
+    assert (exp.G, exp.gamma_s, exp.H, exp.U, exp.relaxation_time, exp.gamma) == (1e3, 0.036, 36e-6, 1e-6, 1e-3, 0.05)
+    assert units.magnitude("H", Q(np.array([36.0, 5.0]), "um")).tolist() == [36e-6, 5e-6]
+    assert units.magnitude("theta_s", Q(math.pi / 2, "rad")) == pytest.approx(90.0, rel=1e-15)
+
+
+def test_quantity_errors(ureg):
+    Q = ureg.Quantity
+    with pytest.raises(ValueError, match=r"^G \(shear modulus\) must be finite"):
+        surface_number(Q(math.inf, "kPa"), GAMMA_S, 1e-6)
+    with pytest.raises(ValueError, match=r"^G \(shear modulus\) must be finite, got .* = inf Pa"):
+        surface_number(Q(1e308, "MPa"), GAMMA_S, 1e-6)  # finite magnitude, overflows in Pa
+    with pytest.raises(ValueError, match=r"^H \(layer thickness\) must be convertible to m, got a quantity in "
+                                         r"second \(\[time\]\)"):
+        surface_number(G, GAMMA_S, Q(5, "s"))
+    not_pint = types.SimpleNamespace(to=None, magnitude=1.0, units="furlong")  # duck-typed, but not pint's
+    with pytest.raises(ValueError, match=r"^H \(layer thickness\) must be convertible to m, got a quantity in furlong"):
+        surface_number(G, GAMMA_S, not_pint)
+
+
 # --------------------------------------------------------------------------- Experiment
 
 
@@ -200,11 +235,12 @@ def test_experiment_validation(kwargs, match):
 def fake_beta(monkeypatch):
     calls = []
 
-    def fake(s, theta_s, n, model="neo-hookean", I_m=None, *, resolution="default", **kw):
-        calls.append({"s": s, "theta_s": theta_s, "n": n, "model": model, "I_m": I_m, "resolution": resolution})
+    def fake(scene, *, n, resolution="default", **kw):
+        calls.append({"s": scene.s, "theta_s": scene.theta_s, "n": n, "model": scene.model, "I_m": scene.I_m,
+                      "resolution": resolution})
         return types.SimpleNamespace(beta=(0.5,))
 
-    monkeypatch.setattr(importlib.import_module("softridge.beta"), "beta", fake)
+    monkeypatch.setattr(importlib.import_module("softridge.force"), "compute_beta", fake)
     return calls
 
 
@@ -238,9 +274,9 @@ def test_force_at_passes_model(fake_beta, ureg):
     [
         ({"G": 0.0}, r"^G .*> 0 Pa"),
         ({"n": 0.0}, r"^n .*open interval \(0, 1\)"),
-        ({"n": 1.2}, r"^n .*\[0, 1\)"),
+        ({"n": 1.2}, r"^n must lie in the open interval \(0, 1\)"),
         ({"theta_s": None}, r"exactly one of gamma"),
-        ({"model": "gent"}, r"I_m is required"),
+        ({"model": "gent"}, r"model 'gent' needs I_m"),
         ({"model": "mooney"}, r"model must be one of"),
     ],
 )
@@ -263,11 +299,31 @@ def test_force_at_validates_before_computing(fake_beta, kwargs, match):
 def test_parse_length(value, unit, metres):
     assert parse_length(value, unit) == metres  # sub-units divide: correctly rounded
     np.testing.assert_array_equal(parse_length(np.array([value, 2 * value]), unit), [metres, 2 * metres])
+    assert from_si(metres, UNITS["length"][unit.strip()]) == value
+    assert parse_quantity_string(f"{value} {unit}", "length") == metres  # the same value through pint
 
 
 def test_parse_length_unknown_unit():
     with pytest.raises(ValueError, match=r"unknown length unit 'km'; known: m, mm, um, µm, μm, nm"):
         parse_length(1.0, "km")
+
+
+@pytest.mark.parametrize("value", [math.nan, math.inf, [1.0, -math.inf]])
+def test_parse_length_not_finite(value):
+    with pytest.raises(ValueError, match=r"^length value must be finite"):
+        parse_length(value, "um")
+
+
+def test_length_table_agrees_with_pint():
+    for unit, factor in UNITS["length"].items():
+        assert parse_quantity_string(f"1 {unit}", "length") == factor, unit
+
+
+def test_from_si_round_trips():
+    H = np.array([3.6e-6, 36e-6, 0.36e-3, 1.234567e-5])
+    for unit, factor in UNITS["length"].items():
+        np.testing.assert_array_equal(parse_length(from_si(H, factor), unit), H)
+    assert from_si(3.6e-5, 1e-6) == 36.0 and isinstance(from_si(3.6e-5, 1e-6), float)
 
 
 @pytest.mark.parametrize(
@@ -279,24 +335,72 @@ def test_parse_length_unknown_unit():
         ("1 um/s", "speed", 1e-6), ("1 µm/s", "speed", 1e-6), ("3 mm/s", "speed", 3e-3), ("0.1 m/s", None, 0.1),
         ("120 deg", "angle", 120.0), ("120°", "angle", 120.0), ("1.2e2deg", None, 120.0), ("  -5 Pa ", None, -5.0),
         ("5 um", "length", 5e-6),
+        # micro: the micro sign U+00B5, the Greek mu U+03BC and "u"
+        ("5 \u00b5m", "length", 5e-6), ("5 \u03bcm", "length", 5e-6), ("1 \u03bcm/s", "speed", 1e-6),
+        ("36 \u00b5s", "time", 36e-6),
+        # any unit pint knows, of the right dimension
+        ("1 mPa", "pressure", 1e-3), ("0.3 kPa", None, 300.0), ("1 inch", "length", 0.0254), ("2 h", "time", 7200.0),
+        ("1 dyn/cm", "surface energy", 1e-3), ("120 degree", "angle", 120.0), ("1 km", "length", 1000.0),
+        (".5 s", None, 0.5), ("5. s", None, 5.0), ("1e-400 Pa", None, 0.0),
     ],
 )
 def test_parse_quantity_string(text, kind, si):
     assert parse_quantity_string(text, kind) == si
+    assert isinstance(parse_quantity_string(text, kind), float)
+
+
+def test_parse_angle_in_radians():
+    assert parse_quantity_string(f"{math.pi / 3!r} rad", "angle") == pytest.approx(60.0, rel=1e-15)
+    assert parse_quantity_string("0.25 turn", "angle") == pytest.approx(90.0, rel=1e-15)
+
+
+def test_sub_units_are_exact():
+    # pint's own conversion multiplies by 0.001 (36 mN/m → 0.036000000000000004);
+    # the parser gives the float nearest to the exact decimal value
+    assert parse_quantity_string("36 mN/m", "surface energy") == 0.036
+    for k in range(1, 1000):
+        assert parse_quantity_string(f"{k} mN/m", "surface energy") == k / 1000, k  # int/int: correctly rounded
+        assert parse_quantity_string(f"{k} um", "length") == k / 10**6, k
+        assert parse_quantity_string(f"{k} ms", "time") == k / 1000, k
+    for text in ("1.234567", "0.1", "0.3", "7.77e-3", "-2.5", "123456.789"):
+        want = float(decimal.Decimal(text) / 1000)
+        assert parse_quantity_string(f"{text} mN/m", "surface energy") == want, text
+        assert parse_quantity_string(f"{text} kPa", "pressure") == float(decimal.Decimal(text) * 1000), text
 
 
 @pytest.mark.parametrize(
     ("text", "kind", "match"),
     [
-        ("1000", "pressure", r"has no unit; write e.g. '1000 Pa'"),
-        ("120", "angle", r"has no unit; write e.g. '120 deg'"),
-        ("36 mN/m", "pressure", r"unit 'mN/m' \(a surface energy unit\) .* is not a pressure unit; known: Pa, kPa"),
-        ("3 furlong", None, r"unknown unit 'furlong' .*pressure: Pa, kPa, MPa"),
-        ("1 mPa", "pressure", r"unit 'mPa' in '1 mPa' is not a pressure unit"),
-        ("abc Pa", None, r"expected '<number> <unit>'"),
-        ("nan Pa", None, r"expected '<number> <unit>'"),
-        ("1e400 Pa", None, r"not finite"),
-        ("1 Pa", "force", r"unknown kind 'force'"),
+        ("1000", "pressure", r"^'1000' has no unit; write e.g. '1000 Pa'$"),
+        ("120", "angle", r"^'120' has no unit; write e.g. '120 deg'$"),
+        ("1000", None, r"^'1000' has no unit; write e.g. '1000 Pa'$"),
+        ("36 mN/m", "pressure", r"^unit 'mN/m' in '36 mN/m' is a surface energy unit \(\[mass\] / \[time\] \*\* 2\) "
+                                r"and is not a pressure unit \(Pa, kPa, MPa\)$"),
+        ("1 kPa", "surface energy", r"^unit 'kPa' in '1 kPa' is a pressure unit \(\[mass\] / \[length\] / \[time\] "
+                                    r"\*\* 2\) and is not a surface energy unit"),
+        ("1 deg", "pressure", r"^unit 'deg' in '1 deg' is an angle unit \(dimensionless\) and is not a pressure unit"),
+        ("5 um", "speed", r"^unit 'um' in '5 um' is a length unit \(\[length\]\) and is not a speed unit"),
+        ("3 N", "pressure", r"^unit 'N' in '3 N' has dimension \[\w+\] \* \[\w+\] / \[time\] \*\* 2 and is not "
+                            r"a pressure unit"),
+        ("3 N", None, r"^unit 'N' in '3 N' has dimension .* and is not a unit of pressure, surface energy, time, "
+                      r"speed, length or angle"),
+        ("3 percent", None, r"^unit 'percent' in '3 percent' is dimensionless and is not a unit of pressure"),
+        ("5 sr", "angle", r"^unit 'sr' in '5 sr' is dimensionless and is not an angle unit \(deg, °, rad\)"),
+        ("3 widget", None, r"^unknown unit 'widget' in '3 widget' \(.*\); expected a unit of pressure, .*e\.g\. Pa"),
+        ("3 widget", "time", r"^unknown unit 'widget' in '3 widget' .*; expected a time unit \(s, ms\)$"),
+        ("1 Pa)", None, r"^cannot read the unit 'Pa\)' in '1 Pa\)' \(TokenError: "),
+        ("1 kPa 2", None, r"^cannot read the unit 'kPa 2' in '1 kPa 2' \(ValueError: "),
+        ("abc Pa", None, r"^expected '<number> <unit>' \(e\.g\. '1000 Pa'\), got 'abc Pa'$"),
+        ("Pa", "pressure", r"^expected '<number> <unit>'"),
+        ("", None, r"^expected '<number> <unit>'"),
+        (b"1 Pa", None, r"^expected '<number> <unit>' .*got b'1 Pa'"),
+        (1000.0, "pressure", r"^expected '<number> <unit>' .*got 1000\.0$"),
+        ("nan Pa", None, r"^'nan Pa' is not finite$"),
+        ("-inf deg", "angle", r"^'-inf deg' is not finite$"),
+        ("1e400 Pa", None, r"^'1e400 Pa' is not finite$"),
+        ("1e308 MPa", "pressure", r"^'1e308 MPa' is not finite in Pa \(overflow\)$"),
+        ("1 Pa", "force", r"^unknown kind 'force'; known: pressure, surface energy, time, speed, length, angle$"),
+        ("1 Pa", ["pressure"], r"^unknown kind \['pressure'\]"),
     ],
 )
 def test_parse_quantity_string_errors(text, kind, match):

@@ -1,0 +1,72 @@
+"""An immutable, picklable mapping for the diagnostics that results carry."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+
+def freeze(value):
+    """``value`` with every dict turned into a `FrozenDict` and every list into a tuple."""
+    if isinstance(value, Mapping):
+        return FrozenDict({k: freeze(v) for k, v in value.items()})
+    if isinstance(value, (list, tuple)):
+        return tuple(freeze(v) for v in value)
+    return value
+
+
+def thaw(value):
+    """The inverse of `freeze` for JSON: FrozenDicts → dicts, tuples → lists."""
+    if isinstance(value, Mapping):
+        return {k: thaw(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [thaw(v) for v in value]
+    return value
+
+
+class FrozenDict(Mapping):
+    """A read-only dict (results are values: nothing a caller does changes them).
+
+    Example
+    -------
+    >>> d = FrozenDict({"a": 1})
+    >>> d["a"], dict(d)
+    (1, {'a': 1})
+    """
+
+    __slots__ = ("_data",)
+
+    def __init__(self, data=()):
+        object.__setattr__(self, "_data", dict(data))
+
+    def __getitem__(self, key):
+        return self._data[key]
+
+    def __iter__(self):
+        return iter(self._data)
+
+    def __len__(self):
+        return len(self._data)
+
+    def __setattr__(self, name, value):
+        raise AttributeError("FrozenDict is read-only")
+
+    def __or__(self, other):
+        return FrozenDict({**self._data, **dict(other)})
+
+    def __repr__(self):
+        return f"FrozenDict({self._data!r})"
+
+    def __reduce__(self):
+        return (FrozenDict, (self._data,))
+
+    def __eq__(self, other):
+        return isinstance(other, Mapping) and dict(self._data) == dict(other)
+
+    def __hash__(self):
+        return hash(tuple(sorted(self._data.items(), key=repr)))
+
+
+def readonly(*arrays) -> None:
+    """Make module-level constant tables read-only (a stray in-place write fails loudly)."""
+    for a in arrays:
+        a.flags.writeable = False

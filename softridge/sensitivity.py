@@ -1,0 +1,135 @@
+"""Exact derivatives of a ridge's outputs (h_r, β) in the scene's parameters.
+
+The generic rule of `softridge.implicit` applied to the ridge: the residual
+r(z; s, θ_S, material) = ∂𝒰/∂z of `softridge.energy`, with θ_S → γ/γ_s inside (so
+JAX carries the chain rule of eq. 3), the factorisation the solve left in the cache
+as preconditioner. The derivatives are those of the discrete problem on the
+solution's fixed mesh (what a finite difference of `resolve_ridge` measures).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .dissipation import LineSampling, beta_from_displacement
+from .energy import hessian_vector_product, residual
+from .implicit import implicit_gradient
+from .kernel import as_kernel
+from .ridge import factorization, workspace
+from .scene import surface_energy_ratio
+from .solution import RidgeSolution
+from .solver_cache import resolve_cache
+
+
+@dataclasses.dataclass(frozen=True)
+class RidgeResidual:
+    """r(z, p, arrays) for the parameter pytree p = {s, theta_s, material} (hashable:
+    a static argument of the jitted adjoint)."""
+
+    n_full: int
+
+    def __call__(self, z, p, arrays):
+        load = surface_energy_ratio(p["theta_s"])
+        return residual(z, arrays, p["material"], p["s"], load, n_full=self.n_full)
+
+
+def scene_parameters(solution: RidgeSolution) -> dict:
+    """The differentiable parameters of a solution's scene, as a pytree of JAX scalars."""
+    sc = solution.scene
+    return {"s": jnp.asarray(sc.s, float), "theta_s": jnp.asarray(sc.theta_s, float), "material": sc.material}
+
+
+def _adjoint_parts(solution: RidgeSolution, cache):
+    disc, z, _ = workspace(solution, cache)
+    factor = factorization(solution, cache)
+    zj = jnp.asarray(z)
+    a, nf, sc = disc.arrays, disc.n_full, solution.scene
+
+    def hvp(v):
+        return np.asarray(hessian_vector_product(zj, jnp.asarray(v), a, sc.material, sc.s, sc.gamma_ratio,
+                                                 n_full=nf))
+
+    return disc, z, factor, hvp
+
+
+def ridge_height_gradient(solution: RidgeSolution, cache=None) -> dict:
+    """dh_r/dp for p = s, θ_S (per degree) and the material's parameters.
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+    cache : SolverCache, optional
+
+    Returns
+    -------
+    dict
+        ``{"s": float, "theta_s": float, "material": Material}`` — the material entry is
+        a pytree of the same law holding the derivatives in its parameters.
+
+    Raises
+    ------
+    SolverError
+        When the adjoint solve fails (a singular Hessian).
+    """
+    cache = resolve_cache(cache)
+    disc, z, factor, hvp = _adjoint_parts(solution, cache)
+    e = np.zeros(z.size)
+    e[int(disc.arrays.tip_uy)] = 1.0  # h_r = z[tip]: no explicit parameter dependence
+    grad, _ = implicit_gradient(RidgeResidual(disc.n_full), z, scene_parameters(solution), (disc.arrays,), hvp,
+                                factor, e)
+    return _floats(grad)
+
+
+@functools.partial(jax.jit, static_argnames=("n_nodes", "n_full"))
+def _beta_value_and_grad(z, free, ls, s, theta_s, kernel, n_nodes, n_full):
+    def beta_of(zr, s, theta_s, kernel):
+        u = jnp.zeros(n_full).at[free].set(zr)[: 2 * n_nodes].reshape(n_nodes, 2)
+        return beta_from_displacement(u, ls, s, surface_energy_ratio(theta_s), kernel)
+
+    return jax.value_and_grad(beta_of, argnums=(0, 1, 2, 3))(z, s, theta_s, kernel)
+
+
+def beta_value_and_gradient(solution: RidgeSolution, ls: LineSampling, n, cache=None) -> tuple[float, dict]:
+    """β and dβ/dp for p = s, θ_S, the material's parameters (one adjoint solve) and n
+    (no solve at all).
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+    ls : LineSampling
+        The sample lines of β (`dissipation.line_sampling`).
+    n : float or PowerLaw
+        The Chasset–Thirion exponent.
+    cache : SolverCache, optional
+
+    Returns
+    -------
+    beta : float
+    grad : dict
+        ``{"s", "theta_s", "n": float, "material": Material of derivatives}``.
+    """
+    cache = resolve_cache(cache)
+    disc, z, factor, hvp = _adjoint_parts(solution, cache)
+    sc = solution.scene
+    kernel = as_kernel(n)
+    value, grads = _beta_value_and_grad(jnp.asarray(z), jnp.asarray(disc.free), ls, jnp.asarray(sc.s, float),
+                                        jnp.asarray(sc.theta_s, float), kernel, n_nodes=disc.mesh.n_nodes,
+                                        n_full=disc.n_full)
+    dz, ds, dtheta, dkernel = grads
+    explicit = {"s": ds, "theta_s": dtheta,
+                "material": jax.tree_util.tree_map(jnp.zeros_like, scene_parameters(solution)["material"])}
+    grad, _ = implicit_gradient(RidgeResidual(disc.n_full), z, scene_parameters(solution), (disc.arrays,), hvp,
+                                factor, np.asarray(dz), explicit)
+    out = _floats(grad)
+    out["n"] = float(dkernel.n)
+    return float(value), out
+
+
+def _floats(grad: dict) -> dict:
+    return {"s": float(grad["s"]), "theta_s": float(grad["theta_s"]),
+            "material": jax.tree_util.tree_map(float, grad["material"])}

@@ -25,3 +25,11 @@ bench: $(BIN)/softridge
 	$(BIN)/python benchmarks/bench_stability.py
 	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/summary.py
+
+# The documentation site (docs/README.md): Sphinx + myst-nb, every example executed as a
+# notebook in quick mode, warnings as errors; a fresh build each time, into docs/_build/html.
+.PHONY: docs
+docs: $(BIN)/softridge
+	$(BIN)/python -c 'import sphinx, myst_nb, pydata_sphinx_theme, mathjax, ipykernel, jupytext' 2>/dev/null \
+		|| $(BIN)/pip install --quiet -e '.[docs]'
+	$(BIN)/python -m sphinx -E -W --keep-going -b html docs docs/_build/html

@@ -86,7 +86,10 @@ def _sampling(scan) -> list[str]:
         first = next(iter(cells.values()))
         out.append(f"| {m} ({first['lines']}) | " + " | ".join(
             f"{cells[p]['time_s'] * 1e3:.0f} ms, {cells[p]['difference_from_densest']:.1e}" for p in points) + " |")
-    return out + ["", "The presets: coarse = (2, 100), default = (4, 160), fine = (6, 240).", ""]
+    from softridge.dissipation import SAMPLINGS  # the presets as the code has them, not as remembered
+
+    presets = ", ".join(f"{k} = ({v.lines_per_octave}, {v.points})" for k, v in SAMPLINGS.items())
+    return out + ["", f"The presets (lines per octave, points per half line): {presets}.", ""]
 
 
 def main() -> str:

@@ -42,23 +42,10 @@ QUICK_DEFAULT = figures.quick_default()
 
 
 # %% [markdown]
-# The mesh is P2 (6-node triangles); its first three nodes per element are the vertices,
-# which is all a drawing needs. Deformed positions are x = X + u(X).
+# `plotting.plot_mesh` draws the deformed mesh (x = X + u(X)) over the reference one;
+# the surface tensions at the tip are drawn here.
 
 # %%
-def mesh_lines(mesh, displacement, window: float):
-    """(reference, deformed) vertex coordinates and the triangles inside |X| ≤ window,
-    mirrored to the full ridge."""
-    tri = mesh.triangles
-    keep = np.all(mesh.nodes[tri, 0] <= window, axis=1)
-    verts = mesh.nodes[: mesh.n_vertices]
-    moved = verts + displacement[: mesh.n_vertices]
-    ref = np.concatenate([verts, verts * [-1.0, 1.0]])
-    cur = np.concatenate([moved, moved * [-1.0, 1.0]])
-    half = tri[keep]
-    return ref, cur, np.concatenate([half, half + mesh.n_vertices])
-
-
 def draw_tensions(ax, tip, tip_angle: float, gamma_ratio: float, length: float) -> None:
     """γ (blue, up) and γ_s (red, along both solid surfaces, θ_S apart) at the tip."""
     half = math.radians(tip_angle) / 2.0
@@ -87,17 +74,11 @@ def main(out: str | Path = "out/schematic", quick: bool = QUICK_DEFAULT, cache_d
     softridge.enable_x64()
     # the paper draws a coarse, non-refined mesh: the same in quick and full mode
     sol = figures.ridge_solution(s, theta_s, resolution=resolution, cache_dir=figures.cache_path(out, cache_dir))
-    ref, cur, tri = mesh_lines(sol.mesh, sol.displacement, window)
     fig, ax = plotting.subplots(size=(5.0, 2.9))
-    ax.triplot(ref[:, 0], ref[:, 1], tri, color="0.75", lw=0.3)
-    ax.triplot(cur[:, 0], cur[:, 1], tri, color="k", lw=0.35)
+    plotting.plot_mesh(sol, ax=ax, window=window)  # deformed over reference, mirrored
     tip = (0.0, 1.0 + sol.ridge_height)
     draw_tensions(ax, tip, sol.tip_angle, sol.scene.gamma_ratio, length=0.3)
-    ax.set_xlim(-window, window)
     ax.set_ylim(0.0, 1.0 + sol.ridge_height + 0.4)
-    ax.set_aspect("equal")
-    ax.set_xlabel(r"$x/H$")
-    ax.set_ylabel(r"$y/H$")
     ax.set_title(rf"$\gamma_s/GH = {s:g}$, $\theta_S = {theta_s:g}^\circ$ ({sol.resolution} mesh)")
     numbers = {"s": s, "theta_s": theta_s, "resolution": sol.resolution, "ridge_height": sol.ridge_height,
                "tip_angle": sol.tip_angle, "elements": sol.mesh.n_elements, "dofs": sol.dofs,

@@ -15,10 +15,14 @@
 # # Getting started: one wetting ridge, its dissipation factor β, its profile
 #
 # A layer of thickness H, shear modulus G and surface energy γ_s is pulled up by the
-# contact-line force γ. Two numbers define the scene: s = γ_s/(GH) and the solid angle
-# θ_S = 2 arccos(γ/2γ_s) (eq. theta_s). `solve_ridge` minimises the energy of eq. (ftot);
-# `beta` integrates the travelling-wave power density (eq. beta_num) for a
-# Chasset–Thirion exponent n and puts linear theory (eq. beta_lin) beside it.
+# contact-line force γ. Two numbers define the scene: γ_s/(GH) and the solid angle
+# θ_S = 2 arccos(γ/2γ_s) (eq. (4), theta_s). `solve_ridge` finds the saddle point of the
+# energy of eq. (3) (ftot); `beta` integrates the travelling-wave power density
+# (eq. (29), beta_num) for a Chasset–Thirion exponent n and puts linear theory
+# (eq. (30), beta_lin) beside it.
+#
+# Run top to bottom in Jupyter (the figure appears inline), or as a script
+# (`python examples/getting_started.py --help`), which writes the figure and the numbers.
 
 # %%
 from pathlib import Path
@@ -28,22 +32,58 @@ from softridge import figures, plotting
 
 EXAMPLE = "getting_started"  # listed by softridge.figures.user_examples
 
-QUICK_DEFAULT = figures.quick_default()  # SOFTRIDGE_QUICK=1: coarse meshes for notebooks and CI
+softridge.enable_x64()  # float64: the library never changes JAX flags on import
+QUICK = figures.quick_default()  # True: coarse meshes (or set SOFTRIDGE_QUICK=1); try False
 
+# %% [markdown]
+# The scene: γ_s/(GH) = 1, θ_S = 120° (γ = γ_s), a Neo-Hookean solid.
 
 # %%
-def main(out: str | Path = "out/getting_started", quick: bool = QUICK_DEFAULT, s: float = 1.0,
+scene = softridge.Scene(1.0, 120.0, softridge.NeoHookean())
+n = 0.25
+
+
+# %% [markdown]
+# The static ridge and β from it: one static solve serves any number of n.
+
+# %%
+def ridge_and_beta(scene: softridge.Scene, n: float, quick: bool):
+    sol = softridge.solve_ridge(scene, resolution="coarse" if quick else "default")
+    return sol, softridge.beta(scene, n=n, solution=sol)
+
+
+def key_numbers(sol, res) -> dict:
+    return {"ridge_height": sol.ridge_height, "ridge_height_error": sol.error_estimate,
+            "tip_angle": sol.tip_angle, "beta": res.beta[0], "beta_error": res.error_estimate[0],
+            "beta_linear": res.beta_linear[0]}
+
+
+if figures.in_notebook():
+    sol, res = ridge_and_beta(scene, n, QUICK)
+    print(key_numbers(sol, res))
+
+# %% [markdown]
+# The deformed free surface, mirrored to the full ridge (lengths in units of H).
+
+# %%
+if figures.in_notebook():
+    with plotting.style():
+        plotting.plot_profile(sol)
+
+
+# %% [markdown]
+# As a script (and in the tests): the same steps, writing `getting_started.png`, `.pdf`
+# and `.json` under `out`.
+
+# %%
+def main(out: str | Path = "out/getting_started", quick: bool = QUICK, s: float = 1.0,
          theta_s: float = 120.0, n: float = 0.25) -> dict:
-    softridge.enable_x64()  # float64: the library never changes JAX flags on import
-    sol = softridge.solve_ridge(s, theta_s, resolution="coarse" if quick else "default")
-    res = softridge.beta(s, theta_s, n, solution=sol)  # reuses the solve
-    numbers = {"ridge_height": sol.ridge_height, "tip_angle": sol.tip_angle, "beta": res.beta[0],
-               "beta_linear": res.beta_linear[0], "beta_error": res.error_estimate[0]}
+    sol, res = ridge_and_beta(softridge.Scene(s, theta_s), n, quick)
     fig, ax = plotting.subplots()
-    plotting.plot_profile(sol, ax=ax)  # the deformed free surface, mirrored
-    return figures.save(fig, out, "getting_started", numbers)  # .png, .pdf, .json
+    plotting.plot_profile(sol, ax=ax)
+    return figures.save(fig, out, "getting_started", key_numbers(sol, res))  # .png, .pdf, .json
 
 
 # %%
-if __name__ == "__main__":
+if __name__ == "__main__" and not figures.in_notebook():
     figures.cli(main)

@@ -8,6 +8,7 @@ the environment variable ``JAX_ENABLE_X64=1`` before the first solve.
 from . import asymptotics, data, linear, materials, tip, units
 from ._config import enable_x64
 from .beta import BetaResult, beta
+from .compilation import enable_compilation_cache
 from .continuation import ContinuationOptions
 from .data import BetaData, load_beta_data, save_beta_data
 from .differentiable import beta_value, ridge_height_value
@@ -62,6 +63,7 @@ __all__ = [
     "SolverCache",
     "as_scene",
     "default_cache",
+    "enable_compilation_cache",
     "materials",
     "tip",
     "RidgeSolution",

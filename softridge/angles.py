@@ -1,4 +1,4 @@
-"""θ_S ↔ γ/γ_s, eq. (3) of the paper (theta_s): the one place this relation is written.
+"""θ_S ↔ γ/γ_s, eq. (4) of the paper (theta_s): the one place this relation is written.
 
 NumPy for host values, jax.numpy for JAX arrays and tracers, so that `jax.grad`
 carries the chain rule through θ_S; JAX is not imported here (units uses it without).
@@ -21,7 +21,7 @@ def _namespace(x):
 
 
 def surface_energy_ratio(theta_s):
-    """γ/γ_s = 2 cos(θ_S/2), eq. (3) of the paper (theta_s), θ_S in degrees.
+    """γ/γ_s = 2 cos(θ_S/2), eq. (4) of the paper (theta_s), θ_S in degrees.
 
     NumPy for host values, jax.numpy for JAX arrays and tracers (so `jax.grad` carries
     the chain rule through θ_S).

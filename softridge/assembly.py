@@ -2,7 +2,7 @@
 
 Everything here is computed once per mesh with numpy; the arrays travel into the
 jitted energy functions as arguments (closing over them would make XLA
-constant-fold large arrays for seconds).
+constant-fold large arrays at every compile).
 
 Unknowns: displacement (u_X, u_Y) at every P2 node, pressure p at every vertex.
 Boundary conditions (half domain): bottom Y = 0 and right wall X = W clamped,
@@ -31,7 +31,12 @@ from .mesh import Mesh
 
 
 class MeshArrays(NamedTuple):
-    """The device arrays the energy needs (a pytree of jnp arrays)."""
+    """The device arrays the energy functions need, a pytree of jnp arrays.
+
+    Indices into the full vector [u_X, u_Y per node interleaved, then p per vertex] or
+    into the reduced vector of unknowns (`Discretization.free`); shapes are given per
+    field with ne elements, nq quadrature points, ns surface edges, nqe edge points.
+    """
 
     elem_u: jnp.ndarray  # (ne, 12) full-vector index of (u_X, u_Y) per P2 node
     elem_p: jnp.ndarray  # (ne, 3) full-vector index of p per vertex
@@ -51,7 +56,24 @@ class MeshArrays(NamedTuple):
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class Discretization:
-    """A mesh with its dof numbering, element data and Hessian sparsity pattern."""
+    """A mesh with its dof numbering, element data and Hessian sparsity pattern.
+
+    Built by `discretize`. The full vector holds (u_X, u_Y) of every P2 node
+    interleaved, then p of every vertex; the reduced vector z holds the unknowns only
+    (the clamped and symmetry components are zero).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    arrays : MeshArrays
+        What the jitted energy functions take.
+    n_full : int
+        Length of the full vector, 2 n_nodes + n_vertices.
+    free : ndarray of int
+        Full index of each reduced unknown.
+    csr_indices, csr_indptr : ndarray of int32
+        CSR pattern of the reduced Hessian.
+    """
 
     mesh: Mesh
     arrays: MeshArrays
@@ -63,25 +85,96 @@ class Discretization:
 
     @property
     def n_dofs(self) -> int:
+        """Number of unknowns (the length of the reduced vector z)."""
         return int(self.free.size)
 
     def reduce(self, u: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """Nodal fields → the reduced vector z (the constrained components are dropped).
+
+        Parameters
+        ----------
+        u : ndarray (n_nodes, 2)
+            Displacement at the P2 nodes, units of H.
+        p : ndarray (n_vertices,)
+            Pressure at the vertices, units of G.
+
+        Returns
+        -------
+        ndarray (n_dofs,)
+        """
         full = np.concatenate([np.asarray(u).reshape(-1), np.asarray(p)])
         return full[self.free]
 
     def expand(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Reduced vector → (u (n_nodes, 2), p (n_vertices,)) with the constraints applied."""
+        """The reduced vector z → nodal fields, with the constrained components zero.
+
+        Parameters
+        ----------
+        z : ndarray (n_dofs,)
+
+        Returns
+        -------
+        u : ndarray (n_nodes, 2)
+        p : ndarray (n_vertices,)
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from softridge.mesh import graded_mesh
+        >>> mesh = graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0]))
+        >>> disc = discretize(mesh)
+        >>> u, p = disc.expand(disc.reduce(np.ones((mesh.n_nodes, 2)), np.ones(mesh.n_vertices)))
+        >>> float(u[:, 1].sum()) < mesh.n_nodes  # the clamped components came back as zero
+        True
+        """
         full = np.zeros(self.n_full)
         full[self.free] = np.asarray(z)
         nn = self.mesh.n_nodes
         return full[: 2 * nn].reshape(nn, 2), full[2 * nn :]
 
     def csr(self, data: np.ndarray) -> sp.csr_matrix:
+        """The reduced Hessian as a scipy CSR matrix from its values in the fixed pattern.
+
+        Parameters
+        ----------
+        data : ndarray (nnz,)
+            Values per CSR slot (`softridge.energy.hessian_values`).
+
+        Returns
+        -------
+        scipy.sparse.csr_matrix (n_dofs, n_dofs)
+        """
         n = self.n_dofs
         return sp.csr_matrix((np.asarray(data), self.csr_indices, self.csr_indptr), shape=(n, n))
 
 
 def discretize(mesh: Mesh) -> Discretization:
+    """Dof numbering, element geometry and Hessian sparsity pattern of a mesh, once.
+
+    Boundary conditions of the half domain: the bottom Y = 0 and the wall X = W clamped,
+    u_X = 0 on the symmetry axis X = 0, the free surface Y = 1 free.
+
+    Parameters
+    ----------
+    mesh : Mesh
+
+    Returns
+    -------
+    Discretization
+
+    Raises
+    ------
+    RuntimeError
+        When an element is inverted or degenerate (det J ≤ 0).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from softridge.mesh import graded_mesh
+    >>> disc = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])))
+    >>> disc.n_full, disc.n_dofs
+    (369, 327)
+    """
     nodes, elements = mesh.nodes, mesh.elements
     nn, nv = mesh.n_nodes, mesh.n_vertices
     n_full = 2 * nn + nv

@@ -1,5 +1,5 @@
-"""`beta`: the dissipation factor β(s, θ_S, n[, I_m]) of eq. (definitionbeta), with
-linear theory beside it and an error estimate.
+"""`beta`: the dissipation factor β(s, θ_S, n[, I_m]) of eq. (1) of the paper (definitionbeta),
+computed by eq. (29) (beta_num), with linear theory beside it and an error estimate.
 
 One static solve serves any number of n (the sampling and the metric are reused);
 pass ``solution=`` to reuse a solve you already have.
@@ -37,9 +37,39 @@ class BetaResult:
     """β for each n, with the linear theory at the same s, n, γ/γ_s.
 
     ``error_estimate`` = the sum of ``error_parts``: "mesh" |β_L − β_{L−1}| (the static
-    solution one level coarser, on its own mesh, same lines and points), "sampling" |β − β(half the lines and
-    points)| and "tip" (uncertainty of the extrapolation of the tip law, see
-    `dissipation._tip_extrapolation`).
+    solution one level coarser, on its own mesh, same lines and points; NaN without a
+    coarser level), "sampling" |β − β(half the lines and points)| and "tip" (uncertainty
+    of the extrapolation of the tip law, see `dissipation._tip_extrapolation`).
+
+    Parameters
+    ----------
+    n : tuple of float
+        The Chasset–Thirion exponents.
+    beta : tuple of float
+        β per n, eq. (29).
+    beta_linear : tuple of float
+        Linear theory β̂ per n, eq. (30) (beta_lin).
+    beta_hat_inf : tuple of float
+        Its half-space limit β̂_∞ per n, eq. (32).
+    error_estimate : tuple of float
+        Per n, the sum of the three error parts.
+    error_parts : tuple of FrozenDict
+        Per n, the "mesh", "sampling" and "tip" contributions.
+    s : float
+        γ_s/(GH).
+    theta_s : float
+        θ_S in degrees.
+    wall_time : float
+        Seconds for β from the solution (the static solve excluded).
+    solve_time : float
+        Seconds of the static solve (0 when a solution was given).
+    solution : RidgeSolution
+        The static solution β was computed from.
+
+    Example
+    -------
+    >>> res = beta(1.0, 120.0, 0.25)          # doctest: +SKIP
+    >>> res.summary()["beta"]                 # doctest: +SKIP
     """
 
     n: tuple
@@ -55,6 +85,16 @@ class BetaResult:
     solution: RidgeSolution = dataclasses.field(repr=False, compare=False)
 
     def summary(self) -> dict:
+        """The result as a plain, JSON-able dict (what the command line prints).
+
+        Returns
+        -------
+        dict
+            s, theta_s_deg, n, beta, beta_linear, beta_hat_inf, error_estimate,
+            error_parts (scalars for a single n, lists otherwise), the times in seconds
+            (wall_time_s = beta_time_s + solve_time_s), the ridge height h_r/H and the
+            resolution name of the solution.
+        """
         one = len(self.n) == 1
         pick = (lambda v: v[0]) if one else list
         return {
@@ -76,13 +116,15 @@ class BetaResult:
 
 def beta(s, theta_s=None, n=None, material=None, I_m=None, *, model=None, solution: RidgeSolution | None = None,
          resolution="default", sampling=None, cache=None) -> BetaResult:
-    """Dissipation factor β of eq. (21) (beta_num) for one scene and one or several n ∈ (0, 1),
-    with linear theory beside it and an error estimate.
+    """Dissipation factor β of eq. (29) for one scene and one or several n ∈ (0, 1).
+
+    With linear theory beside it (eq. (30)) and an error estimate. Not differentiable:
+    differentiate `softridge.beta_value` instead.
 
     Parameters
     ----------
     s : float or Scene
-        γ_s/(GH), or a whole `Scene`.
+        γ_s/(GH), or a whole `Scene` (then ``beta(scene, n)``).
     theta_s : float
         θ_S in degrees.
     n : float or sequence of float
@@ -94,9 +136,11 @@ def beta(s, theta_s=None, n=None, material=None, I_m=None, *, model=None, soluti
     solution : RidgeSolution, optional
         A solution of the same scene: skips the static solve.
     resolution : str or Resolution
+        Mesh sizing of the static solve (ignored with ``solution``).
     sampling : Sampling or str, optional
         Default: the preset named like the solution's resolution.
     cache : SolverCache, optional
+        Where solver state is reused (default: `default_cache()`).
 
     Returns
     -------
@@ -106,8 +150,14 @@ def beta(s, theta_s=None, n=None, material=None, I_m=None, *, model=None, soluti
     ------
     ValueError
         For bad input (before any compute), or a solution of another scene.
+    TypeError
+        When an input is traced by JAX, or ``solution`` is not a RidgeSolution.
     SolverError
         When the static solve fails.
+    RuntimeError
+        When JAX is not in float64 (`softridge.enable_x64`) and a solve is needed.
+    FloatingPointError
+        When β is not finite (an unconverged static solution).
 
     Example
     -------

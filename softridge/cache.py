@@ -4,20 +4,30 @@ An entry is keyed by a hash of everything its numbers depend on: the parameters,
 the model, the resolution (all of its fields, so custom resolutions are safe) and the
 library version. It holds ``<key>.json`` (the outputs computed so far, e.g. h_r and
 β for each n and sampling, plus a SHA-256 of themselves and of the solution file) and
-``<key>.npz`` (the `RidgeSolution`). Files are written to a temporary name and
-renamed, so a killed process leaves either the old entry or the new one, never half
-of one. An entry that fails its checksums is reported as missing and recomputed.
+``<key>.npz`` (the `RidgeSolution`). Files are written to a temporary name
+(``<key>.json.XXXX.tmp``, ``<key>.npz.XXXX.tmp``: never read), synced and renamed,
+the solution first and the outputs last, so a killed process leaves either the old
+entry or the new one, never half of one: the outputs file is the commit, and a
+solution whose checksum does not match its outputs file is not used (only re-solved
+when a new output needs it; the outputs stay valid). An outputs file that fails its
+checksum is removed and recomputed.
+
+A directory that cannot be written raises `CacheWriteError` (an OSError naming the
+directory): `SceneCache.check_writable` before a sweep computes anything, `store` when a
+write fails (disk full); the temporary file is removed and the entry left as it was.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import hashlib
+import io
 import json
 import os
 import tempfile
 from pathlib import Path
 
+from .errors import CacheWriteError
 from .resolution import Resolution
 from .scene import Scene
 from .solution import RidgeSolution
@@ -43,14 +53,24 @@ def _digest(data: bytes) -> str:
 
 
 def _atomic_write(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    """``data`` to ``path`` through a synced temporary file in the same folder, renamed."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
     try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
+        try:
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view):]
+            os.fsync(fd)
+        finally:
+            os.close(fd)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _reason(err: OSError) -> str:
+    return err.strerror or str(err) or type(err).__name__
 
 
 @dataclasses.dataclass(frozen=True)
@@ -76,33 +96,62 @@ class SceneCache:
             if record.get("format") != CACHE_FORMAT or record["sha256"] != _digest(body):
                 raise ValueError("checksum mismatch")
             return dict(record["outputs"])
-        except FileNotFoundError:
+        except (FileNotFoundError, NotADirectoryError):
             return {}
+        except OSError as err:
+            raise CacheWriteError(f"cache_dir: cannot read the cache directory {str(self.root)!r}: "
+                                  f"{_reason(err)}") from err
         except (ValueError, KeyError, TypeError, UnicodeDecodeError):
             self._discard(key)
             return {}
 
     def solution(self, key: str) -> RidgeSolution | None:
-        """The stored solution, or None when absent or when it fails its checksum."""
+        """The stored solution, or None when absent or when it fails its checksum.
+
+        A solution file that does not match its outputs file (a write killed between the
+        two renames, a damaged file) is not used; the outputs stay valid, and the next
+        `store` with a solution replaces the file.
+        """
         meta, npz = self._paths(key)
         try:
             record = json.loads(meta.read_bytes())
             expected = record["solution_sha256"]
             data = npz.read_bytes()
-        except (FileNotFoundError, ValueError, KeyError, TypeError, UnicodeDecodeError):
+        except (OSError, ValueError, KeyError, TypeError, UnicodeDecodeError):
             return None
         if expected is None or _digest(data) != expected:
-            self._discard(key)
             return None
         try:
-            return RidgeSolution.load(npz)
+            return RidgeSolution.load(io.BytesIO(data))
         except Exception:  # an npz that passes its hash but not the loader: a format change
             self._discard(key)
             return None
 
+    def check_writable(self) -> None:
+        """Create the directory and a file in it (then remove it).
+
+        Raises
+        ------
+        CacheWriteError
+            Naming the directory, when either fails (read-only, not creatable).
+        """
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=self.root, prefix=".write-test.", suffix=".tmp")
+            os.close(fd)
+            os.unlink(tmp)
+        except OSError as err:
+            raise CacheWriteError(f"cache_dir: cannot write to the cache directory {str(self.root)!r}: "
+                                  f"{_reason(err)}") from err
+
     def store(self, key: str, outputs: dict, solution: RidgeSolution | None = None) -> None:
-        """Write a scene's outputs (merged over what is stored) and optionally its solution."""
-        self.root.mkdir(parents=True, exist_ok=True)
+        """Write a scene's outputs (merged over what is stored) and optionally its solution.
+
+        Raises
+        ------
+        CacheWriteError
+            Naming the directory, when a write fails (the entry is left as it was).
+        """
         meta, npz = self._paths(key)
         merged = self.outputs(key) | outputs
         if "failure" not in outputs:
@@ -110,19 +159,29 @@ class SceneCache:
         sha = None
         try:
             sha = json.loads(meta.read_bytes()).get("solution_sha256")
-        except (FileNotFoundError, ValueError, AttributeError):
+        except (OSError, ValueError, AttributeError):
             pass
+        data = None
         if solution is not None:
-            tmp = npz.with_name(npz.stem + ".writing.npz")
-            solution.save(tmp)
-            data = tmp.read_bytes()
-            os.replace(tmp, npz)
+            buf = io.BytesIO()
+            solution.save(buf)
+            data = buf.getvalue()
             sha = _digest(data)
         body = json.dumps(merged, sort_keys=True)
         record = {"format": CACHE_FORMAT, "outputs": json.loads(body), "sha256": _digest(body.encode()),
                   "solution_sha256": sha}
-        _atomic_write(meta, json.dumps(record).encode())
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+            if data is not None:
+                _atomic_write(npz, data)  # the solution first: the outputs file commits the entry
+            _atomic_write(meta, json.dumps(record).encode())
+        except OSError as err:
+            raise CacheWriteError(f"cache_dir: cannot write the entry {key} to {str(self.root)!r}: "
+                                  f"{_reason(err)}") from err
 
     def _discard(self, key: str) -> None:
         for p in self._paths(key):
-            p.unlink(missing_ok=True)
+            try:
+                p.unlink(missing_ok=True)
+            except OSError:  # a read-only cache: the entry is ignored, not removed
+                pass

@@ -11,15 +11,65 @@ import numpy as np
 
 
 def is_concrete(x) -> bool:
-    """False for values traced by jit/grad: those cannot be inspected (and are not checked)."""
+    """Whether ``x`` is a concrete value rather than a JAX tracer.
+
+    Values traced by `jax.jit` or `jax.grad` cannot be inspected, so the range checks
+    skip them.
+
+    Parameters
+    ----------
+    x : object
+        Any value.
+
+    Returns
+    -------
+    bool
+        False for a `jax.core.Tracer`, True otherwise.
+
+    Example
+    -------
+    >>> is_concrete(0.5)
+    True
+    """
     import jax  # units.py uses these checks without needing JAX otherwise
 
     return not isinstance(x, jax.core.Tracer)
 
 
 def check_range(name, x, lo, hi, lo_closed=False, hi_closed=False) -> bool:
-    """ValueError unless lo < x < hi everywhere (≤ at a closed end), naming ``name``.
-    Traced values are skipped; returns whether ``x`` was checked."""
+    """Check that lo < x < hi everywhere (≤ at a closed end), naming ``name`` if not.
+
+    Parameters
+    ----------
+    name : str
+        The input's name, for the message.
+    x : float or array_like
+        A real number or an array of real numbers; traced values are not checked.
+    lo, hi : float
+        The interval's ends.
+    lo_closed, hi_closed : bool
+        Whether ``lo`` and ``hi`` themselves are allowed.
+
+    Returns
+    -------
+    bool
+        True when ``x`` was checked, False when it is traced (and was skipped).
+
+    Raises
+    ------
+    ValueError
+        When ``x`` is not real (complex, a string, a ragged sequence) or some element
+        lies outside the interval (the message gives the first one).
+
+    Example
+    -------
+    >>> check_range("n", 0.5, 0.0, 1.0)
+    True
+    >>> check_range("n", 1.5, 0.0, 1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: n must lie in (0, 1); got 1.5
+    """
     if not is_concrete(x):
         return False
     try:
@@ -37,7 +87,26 @@ def check_range(name, x, lo, hi, lo_closed=False, hi_closed=False) -> bool:
 
 
 def check_shapes(**arrays) -> None:
-    """ValueError naming the inputs when their shapes do not broadcast against each other."""
+    """Check that the keyword arrays broadcast against each other.
+
+    Parameters
+    ----------
+    **arrays : array_like
+        The inputs by name.
+
+    Raises
+    ------
+    ValueError
+        Naming every input and its shape when the shapes do not broadcast.
+
+    Example
+    -------
+    >>> check_shapes(s=[1.0, 2.0], n=0.5)
+    >>> check_shapes(s=[1.0, 2.0], n=[0.1, 0.2, 0.3])
+    Traceback (most recent call last):
+    ...
+    ValueError: the shapes of s (2,), n (3,) do not broadcast against each other
+    """
     shapes = {name: np.shape(x) for name, x in arrays.items()}
     try:
         np.broadcast_shapes(*shapes.values())
@@ -47,7 +116,22 @@ def check_shapes(**arrays) -> None:
 
 
 def is_finite_real(x) -> bool:
-    """A real number (not bool, not complex) that is finite as a float."""
+    """Whether ``x`` is a real number (not a bool, not complex) that is finite as a float.
+
+    Parameters
+    ----------
+    x : object
+
+    Returns
+    -------
+    bool
+        False also for integers beyond the float range.
+
+    Example
+    -------
+    >>> is_finite_real(2.5), is_finite_real(True), is_finite_real(float("inf"))
+    (True, False, False)
+    """
     if isinstance(x, bool) or not isinstance(x, numbers.Real):
         return False
     try:
@@ -57,8 +141,25 @@ def is_finite_real(x) -> bool:
 
 
 def is_complex(x) -> bool:
-    """Complex numbers or arrays (float() and np.asarray(…, float) would drop the imaginary
-    part of numpy ones); False for what numpy cannot read (the conversion then says so)."""
+    """Whether ``x`` is a complex number or array.
+
+    ``float()`` and ``np.asarray(…, float)`` would silently drop the imaginary part of
+    numpy complex values, so the checks test for them first.
+
+    Parameters
+    ----------
+    x : object
+
+    Returns
+    -------
+    bool
+        False for what numpy cannot read (the later conversion then says so).
+
+    Example
+    -------
+    >>> is_complex(1j), is_complex([1.0, 2.0])
+    (True, False)
+    """
     try:
         return np.iscomplexobj(x)
     except (TypeError, ValueError):  # e.g. a ragged sequence
@@ -66,15 +167,56 @@ def is_complex(x) -> bool:
 
 
 def check_normal(name: str, x: float) -> None:
-    """JAX (XLA on CPU) flushes subnormal floats to zero: reject them before they reach it."""
+    """Reject a subnormal float before it reaches JAX (XLA on CPU flushes them to zero).
+
+    Parameters
+    ----------
+    name : str
+        The input's name, for the message.
+    x : float
+
+    Raises
+    ------
+    ValueError
+        When 0 < |x| < the smallest normal float.
+
+    Example
+    -------
+    >>> check_normal("s", 1e-300)
+    >>> check_normal("s", 1e-310)
+    Traceback (most recent call last):
+    ...
+    ValueError: s = 1e-310 is below the smallest normal float 2.225e-308 (JAX would flush it to zero)
+    """
     if x != 0.0 and abs(x) < sys.float_info.min:
         raise ValueError(f"{name} = {x!r} is below the smallest normal float {sys.float_info.min:.4g} "
                          "(JAX would flush it to zero)")
 
 
 def finite_number(name: str, value) -> float:
-    """``value`` as a finite, normal float; ValueError naming ``name`` otherwise (booleans
-    and strings are not numbers)."""
+    """``value`` as a finite, normal float.
+
+    Parameters
+    ----------
+    name : str
+        The input's name, for the message.
+    value : object
+        A real number (booleans, strings and complex values are not).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` when ``value`` is not a real number, not finite, or subnormal.
+
+    Example
+    -------
+    >>> finite_number("s", 3)
+    3.0
+    """
     if isinstance(value, (bool, str, bytes)) or is_complex(value):
         raise ValueError(f"{name} must be a real number, got {value!r}")
     try:
@@ -87,12 +229,33 @@ def finite_number(name: str, value) -> float:
     return x
 
 
-N_RANGE = (0.0, 1.0)  # the Chasset–Thirion exponent n, eq. (18): open interval
+N_RANGE = (0.0, 1.0)  # the Chasset–Thirion exponent n of eq. (23) (CT_fourier): open interval
 
 
 def validate_n(n, allow_zero: bool = False) -> float:
-    """The Chasset–Thirion exponent as a float in (0, 1) — [0, 1) with ``allow_zero``
-    (n = 0: the purely elastic power density). ValueError naming n otherwise."""
+    """The Chasset–Thirion exponent n as a float in the open interval (0, 1).
+
+    Parameters
+    ----------
+    n : float
+        The exponent of G* = G[1 + (iωλ)^n].
+    allow_zero : bool
+        Accept [0, 1) instead: n = 0 gives the purely elastic power density.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        Naming n when it is not a finite real number in the interval.
+
+    Example
+    -------
+    >>> validate_n(0.25), validate_n(0, allow_zero=True)
+    (0.25, 0.0)
+    """
     x = finite_number("n (Chasset–Thirion exponent)", n)
     if not ((0.0 <= x < 1.0) if allow_zero else (0.0 < x < 1.0)):
         rng = "[0, 1) (n = 0: elastic power density only)" if allow_zero else "the open interval (0, 1)"

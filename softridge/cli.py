@@ -1,11 +1,20 @@
 """Command line: ``softridge ridge|beta|linear --s S --theta DEG [...]``, ``softridge fit DATA.csv``,
-``softridge sweep CONFIG.toml``, ``softridge figures --out DIR [--quick]``."""
+``softridge sweep CONFIG.toml``, ``softridge figures --out DIR [--quick]``.
+
+Exit codes: 0 success; 2 bad input (the message names the parameter, and the file and
+line or row where there is one), found before anything is computed where the input
+alone decides it — output folders included, which are created (or found unwritable)
+first; 3 the solver refused (`SolverError`: its message, then its diagnostics as one
+JSON line on stderr); 130 interrupted. ``--json`` ends stdout with one JSON line.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -13,8 +22,22 @@ from .materials import MODELS
 from .resolution import RESOLUTIONS
 
 
+def _setup() -> None:
+    """Before any compute: float64, and JAX's persistent compilation cache, so the next
+    command loads the kernels this one compiled (``SOFTRIDGE_COMPILATION_CACHE=off`` or a
+    directory, see `softridge.compilation`)."""
+    from . import enable_x64
+    from .compilation import enable_compilation_cache
+
+    enable_x64()
+    enable_compilation_cache()
+
+
 def _parser() -> argparse.ArgumentParser:
+    from . import __version__
+
     p = argparse.ArgumentParser(prog="softridge", description="Wetting ridges on soft solids at large deformation.")
+    p.add_argument("--version", action="version", version=f"softridge {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("ridge", help="static wetting ridge of one scene")
     r.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) in [1e-8, 1e5] (tested 1e-3 … 1e4)")
@@ -60,23 +83,42 @@ def _parser() -> argparse.ArgumentParser:
                    help="cache directory (default: config's, else CONFIG.cache)")
     w.add_argument("--quiet", action="store_true", help="no progress bar")
     w.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
+    x = sub.add_parser("export", help="a saved solution (.npz) to VTU/XDMF for ParaView: mesh, u, p, det F")
+    x.add_argument("solution", type=Path, help="a RidgeSolution file (softridge ridge --out PREFIX writes PREFIX.npz)")
+    x.add_argument("out", type=Path, help="OUT.vtu or OUT.xdmf")
+    x.add_argument("--n", type=float, default=None, help="also write α, D𝒲/Dt, ε for this n to OUT_dissipation.vtu")
     # parsed by softridge.figures (listed here for --help)
     sub.add_parser("figures", help="regenerate every figure of the paper: figures --out DIR [--quick] [--only NAME …]",
                    add_help=False)
     return p
 
 
+def _writable_folder(prefix: Path, name: str = "--out") -> None:
+    """Create the folder of an output path (prefix) and check a file can be written in it."""
+    folder = Path(prefix).parent
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=".softridge-write-test.", suffix=".tmp")
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as err:
+        raise ValueError(f"{name}: cannot write to the folder {str(folder)!r}: {err.strerror or err}") from None
+
+
 def _sweep(args) -> int:
-    from . import enable_x64
-    from .sweep import load_config, save_sweep, sweep
+    from .sweep import check_out_path, load_config, save_sweep, sweep
 
     cfg = load_config(args.config)
-    out = Path(args.out or cfg.pop("out", None) or args.config.with_suffix(".nc"))
+    if args.out is not None:
+        out = check_out_path(args.out, "--out")
+    else:
+        out = Path(cfg.get("out") or args.config.with_suffix(".nc"))  # load_config checked its suffix
     cfg.pop("out", None)
+    _writable_folder(out, "--out" if args.out is not None else "out")  # before the sweep, not after it
     cfg["cache_dir"] = str(args.cache_dir or cfg.get("cache_dir") or args.config.with_suffix(".cache"))
     if args.workers is not None:
         cfg["workers"] = args.workers
-    enable_x64()
+    _setup()
     ds = sweep(**cfg, progress=not args.quiet)
     save_sweep(ds, out)
     info = {k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items() if k != "failures"}
@@ -88,14 +130,16 @@ def _sweep(args) -> int:
 
 
 def _fit(args) -> int:
-    from . import enable_x64, linear
+    from . import linear
     from .data import load_beta_data
     from .differentiable import beta_value
     from .fit import fit_beta
 
     data = load_beta_data(args.data)
     names = tuple(x.strip() for x in args.fit.split(",") if x.strip())
-    enable_x64()
+    if args.out is not None:
+        _writable_folder(args.out)  # before the fit, not after it
+    _setup()
     res = fit_beta(data, fit=names, theta_s=args.theta, n=args.n0, I_m=args.Im0, resolution=args.resolution,
                    method=args.method, loss=args.loss, progress=True)
     e, err = res.estimates, res.standard_errors
@@ -113,7 +157,6 @@ def _fit(args) -> int:
         if not args.no_compare:
             compare["Neo-Hookean"] = (res.s, [e["amplitude"] * float(beta_value(
                 float(si), res.theta_s, e["n"], resolution=res.resolution)) for si in res.s])
-        args.out.parent.mkdir(parents=True, exist_ok=True)
         with _file_plots():
             plot_fit(res, str(args.out) + ".png", compare=compare)
         Path(str(args.out) + ".json").write_text(json.dumps(summary | {
@@ -125,7 +168,6 @@ def _fit(args) -> int:
 
 
 def _beta(args) -> int:
-    from . import enable_x64
     from .beta import beta
     from .checks import validate_n
     from .scene import as_scene
@@ -133,7 +175,7 @@ def _beta(args) -> int:
     scene = as_scene(args.s, args.theta, model=args.model, I_m=args.Im)
     for n in args.n:
         validate_n(n)
-    enable_x64()
+    _setup()
     res = beta(scene, n=args.n, resolution=args.resolution)
     for n, b, bl, e in zip(res.n, res.beta, res.beta_linear, res.error_estimate, strict=True):
         print(f"n = {n:g}:  β = {b:.6g} (± {e:.1e})   linear β̂ = {bl:.6g}")
@@ -144,13 +186,13 @@ def _beta(args) -> int:
 
 
 def _linear(args) -> int:
-    from . import enable_x64, linear
+    from . import linear
     from .checks import validate_n
     from .scene import check_theta, surface_energy_ratio
 
     theta = check_theta(args.theta)  # s is checked against the linear theory's own range
     validate_n(args.n)
-    enable_x64()
+    _setup()
     g, s = float(surface_energy_ratio(theta)), args.s
     out = {
         "s": s,
@@ -168,13 +210,14 @@ def _linear(args) -> int:
 
 
 def _ridge(args) -> int:
-    from . import enable_x64, solve_ridge
-
-    enable_x64()
-    t0 = time.perf_counter()
+    from . import solve_ridge
     from .scene import as_scene
 
     scene = as_scene(args.s, args.theta, model=args.model, I_m=args.Im)
+    if args.out is not None:
+        _writable_folder(args.out)  # before the solve, not after it
+    _setup()
+    t0 = time.perf_counter()
     sol = solve_ridge(scene, resolution=args.resolution)
     wall = time.perf_counter() - t0
     summary = sol.summary() | {"wall_time_s": wall}
@@ -186,7 +229,6 @@ def _ridge(args) -> int:
     if args.out is not None:
         from .plotting import plot_profile
 
-        args.out.parent.mkdir(parents=True, exist_ok=True)
         prof = {k: v.tolist() for k, v in sol.surface_profile().items()}
         base = str(args.out)
         Path(base + ".json").write_text(json.dumps(summary | {"surface_profile": prof}, indent=1))
@@ -196,6 +238,25 @@ def _ridge(args) -> int:
         print(f"wrote {base}.json, {base}.png, {base}.npz")
     if args.json:
         print(json.dumps(summary))
+    return 0
+
+
+def _export(args) -> int:
+    from .checks import validate_n
+    from .export import check_path
+    from .solution import RidgeSolution
+
+    check_path(args.out)  # before reading anything
+    n = None if args.n is None else validate_n(args.n, allow_zero=True)
+    sol = RidgeSolution.load(args.solution)
+    fields = None
+    if n is not None:
+        from .dissipation import dissipation_fields
+
+        _setup()
+        fields = dissipation_fields(sol, n)
+    for f in sol.to_vtk(args.out, fields):
+        print(f"wrote {f}")
     return 0
 
 
@@ -210,17 +271,44 @@ def _file_plots():
 
 
 def main(argv=None) -> int:
+    """The ``softridge`` command.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0, 2 (bad input, named), 3 (solver refused), 130 (interrupted);
+        ``figures`` returns 1 when a figure failed. ``--help`` and argparse's own usage
+        errors exit through ``SystemExit`` (0 and 2).
+
+    Example
+    -------
+    >>> main(["linear", "--s", "1", "--n", "0.5", "--theta", "120"])  # doctest: +SKIP
+    β̂ = ...
+    0
+    """
     from .errors import SolverError
 
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv[:1] == ["figures"]:
-        from .figures import main as figures
-
-        return figures(argv[1:])
-    args = _parser().parse_args(argv)
+    commands = {"ridge": _ridge, "beta": _beta, "linear": _linear, "fit": _fit, "sweep": _sweep,
+                "export": _export}
     try:
-        return {"ridge": _ridge, "beta": _beta, "linear": _linear, "fit": _fit, "sweep": _sweep}[args.command](args)
+        if argv[:1] == ["figures"]:
+            from .figures import main as figures
+
+            return figures(argv[1:])
+        args = _parser().parse_args(argv)
+        return commands[args.command](args)
+    except KeyboardInterrupt:
+        print("softridge: interrupted", file=sys.stderr)
+        return 130
     except (ValueError, OSError) as err:  # OSError: a data file or --out path that cannot be read or written
+        if isinstance(err, OSError) and err.filename is not None and err.strerror:
+            err = f"{err.filename}: {err.strerror}"  # the file first, not "[Errno 2] …"
         print(f"softridge: error: {err}", file=sys.stderr)
         return 2
     except SolverError as err:

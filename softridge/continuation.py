@@ -20,19 +20,58 @@ from .newton import NewtonOptions, NewtonStats, newton
 
 @dataclasses.dataclass(frozen=True)
 class ContinuationOptions:
+    """Step control of `continuation`.
+
+    Parameters
+    ----------
+    initial_step : float
+        First increment, as a fraction of the distance from the start to the target.
+    min_step : float
+        Give up (SolverError) when a halved step falls below this fraction of that
+        distance.
+    growth : float
+        Factor applied to the step after an easy one.
+    easy_iterations : int
+        A converged step with at most this many Newton iterations is easy.
+    max_steps : int
+        Trial steps (accepted or rejected) at most.
+    step_iterations : int
+        Newton iterations per step before the step is rejected and halved.
+
+    Example
+    -------
+    >>> ContinuationOptions(initial_step=1.0).min_step
+    0.001
+    """
+
     initial_step: float = 0.25  # first load increment, as a fraction of the target
     min_step: float = 1e-3  # give up below this fraction of the target
     growth: float = 2.0  # after an easy step (≤ easy_iterations Newton iterations)
     easy_iterations: int = 6
     max_steps: int = 200
     # Newton iterations per load step before the step is halved: a step that needs more
-    # is cheaper to retry at half the increment than to grind on (thin layers: 25
-    # iterations at a tenth of the residual drop were measured)
+    # is cheaper to retry at half the increment than to grind on (on thin layers a long
+    # Newton run gains little residual drop per iteration)
     step_iterations: int = 12
 
 
 @dataclasses.dataclass
 class ContinuationRecord:
+    """The path a `continuation` took.
+
+    Parameters
+    ----------
+    loads : list of float
+        The path parameter of every accepted step.
+    iterations : list of int
+        Newton iterations of every accepted step.
+    rejected : list of (float, str)
+        The trial parameter and Newton's message of every rejected step.
+    states : list of ndarray
+        The equilibrium at every accepted step (a later solve can re-enter the path
+        there).
+    """
+
     loads: list = dataclasses.field(default_factory=list)
     iterations: list = dataclasses.field(default_factory=list)
     rejected: list = dataclasses.field(default_factory=list)
@@ -50,7 +89,12 @@ def continuation(
     factor: Factorization | None = None,
     what: str = "continuation in γ/γ_s",
 ):
-    """Follow the solution from ``start_load`` (equilibrium z_start) to ``target``.
+    """Follow the solution of r(z; t) = 0 from ``start_load`` (equilibrium z_start) to ``target``.
+
+    Each step predicts the new state (the tangent predictor, checked against the
+    residual, or the last state), corrects it by `newton`, and on failure halves the
+    increment. Reaching neither the target within ``options.max_steps`` trial steps nor
+    a step above ``options.min_step`` raises `SolverError`.
 
     Parameters
     ----------
@@ -61,9 +105,11 @@ def continuation(
     z_start : ndarray
         The equilibrium at ``start_load``.
     target : float
-        Where to go.
+        Where to go (> ``start_load``).
     newton_options, options : NewtonOptions, ContinuationOptions
+        Settings of each correction and of the step control.
     start_load : float
+        Where z_start is the equilibrium.
     factor : Factorization, optional
         A factorisation at or near z_start (reused as preconditioner).
     what : str
@@ -71,13 +117,33 @@ def continuation(
 
     Returns
     -------
-    z, factorization, NewtonStats summed over all steps, ContinuationRecord
+    z : ndarray
+        The equilibrium at the last accepted parameter.
+    factor : Factorization or None
+        The latest factorisation, at or near z.
+    stats : NewtonStats
+        Summed over all steps.
+    record : ContinuationRecord
 
     Raises
     ------
     SolverError
         When the step falls below ``options.min_step`` (diagnostics: the load reached,
-        the rejected steps, the last Newton message).
+        the rejected steps, the last Newton message), or a Hessian cannot be factorised.
+
+    Example
+    -------
+    >>> import numpy as np, scipy.sparse as sp
+    >>> from softridge.newton import NewtonProblem
+    >>> def make_problem(t):  # r(z; t) = z + z³ − t
+    ...     return NewtonProblem(residual=lambda z: z + z**3 - t,
+    ...                          hessian=lambda z: sp.csr_matrix(np.diag(1.0 + 3.0 * z**2)),
+    ...                          hvp=lambda z, v: (1.0 + 3.0 * z**2) * v,
+    ...                          admissible=lambda z: True, force_scale=max(t, 1e-300))
+    >>> z, _, stats, record = continuation(make_problem, np.array([1.0]), np.zeros(1), 10.0,
+    ...                                    NewtonOptions(backend="superlu"))
+    >>> round(float(z[0]), 12), record.loads[-1]
+    (2.0, 10.0)
     """
     stats = NewtonStats()
     rec = ContinuationRecord()
@@ -122,6 +188,13 @@ def continuation(
                         "the scene may lie beyond the range where a smooth ridge exists",
                     },
                 )
+    if load < target:  # the step budget ran out before the target: never hand back a partial path as done
+        raise SolverError(
+            f"{what} took {options.max_steps} steps and reached {load:.6g} of {target:.6g}",
+            {"load_reached": load, "target_load": target, "steps": options.max_steps,
+             "rejected_steps": rec.rejected, "residual_history": stats.residual_history,
+             "last_newton_message": stats.message,
+             "suggestion": "raise ContinuationOptions(max_steps=…), or start from a nearby scene"})
     stats.converged = True
     return z, factor, stats, rec
 
@@ -142,8 +215,8 @@ PREDICTOR_FRACTIONS = (1.0, 0.5, 0.25, 0.0)
 def _predictor(problem, z: np.ndarray, dz: np.ndarray) -> np.ndarray:
     """The start of Newton at the new load: z + c·dz for the fraction c in
     PREDICTOR_FRACTIONS with the smallest residual. On stiff thin layers the linear
-    extrapolation can overshoot into states with residuals 100× those of the
-    previous equilibrium (measured at s = 1e4), so it is checked before it is used."""
+    extrapolation can overshoot into states with far larger residuals than the
+    previous equilibrium, so it is checked before it is used."""
     best, best_norm = z, np.inf
     for c in PREDICTOR_FRACTIONS:
         trial = z + c * dz

@@ -31,14 +31,15 @@ Format ``softridge beta data v1`` (UTF-8 text)::
                 measured
   model         ``neo-hookean`` or ``gent``                               no
   I_m           Gent's I_m > 0 (only with ``model: gent``)                no
-  n             Chasset–Thirion exponent n ∈ (0, 1) of the β values      no
+  n             Chasset–Thirion exponent n ∈ (0, 1) of the β values       no
   note          free text                                                 no
   ============  ========================================================  ====================
 
 * **Column header** (the first line not starting with ``#``), comma separated, any order:
   one thickness column — ``H [m]``, ``H [mm]``, ``H [um]``, ``H [µm]``, ``H [μm]``,
   ``H [nm]``, or the dimensionless ``GH/gamma_s`` (= 1/s; then G and γ_s are optional) —
-  ``beta`` (required, ≥ 0) and ``beta_err`` (optional, the uncertainty, > 0).
+  ``beta`` (required, > 0: β = 0 is no measurement a power law can fit) and ``beta_err``
+  (optional, the uncertainty, > 0).
 * **Data rows**: one number per column, finite, thickness > 0; at least one row; no ``#``
   lines after the header. Blank lines are ignored everywhere.
 
@@ -317,8 +318,8 @@ def load_beta_data(path) -> BetaData:
                 raise ValueError(f"{loc}, column {col!r}: must be finite, got {cell!r}")
             if key == "thickness" and x <= 0.0:
                 raise ValueError(f"{loc}, column {col!r}: thickness must be > 0, got {cell!r}")
-            if key == "beta" and x < 0.0:
-                raise ValueError(f"{loc}, column {col!r}: beta must be >= 0, got {cell!r}")
+            if key == "beta" and x <= 0.0:
+                raise ValueError(f"{loc}, column {col!r}: beta must be > 0, got {cell!r}")
             if key == "beta_err" and x <= 0.0:
                 raise ValueError(f"{loc}, column {col!r}: the uncertainty beta_err must be > 0, got {cell!r}")
             values[key][r - 1] = x
@@ -363,7 +364,7 @@ def make_beta_data(beta, *, s=None, H=None, beta_err=None, theta_s=None, gamma=N
     """
     if (s is None) == (H is None):
         raise ValueError("give exactly one of s (= gamma_s/(G H)) or H (thickness, m)")
-    beta = _column("beta", beta, positive=True, allow_zero=True)
+    beta = _column("beta", beta, positive=True)
     meta: dict = {}
     if synthetic not in (True, False):
         raise ValueError(f"synthetic must be True or False, got {synthetic!r}")

@@ -95,7 +95,7 @@ def _host_function(host, example_args):
 
 def beta_value(s, theta_s, n, material=None, *, I_m=None, model: str | None = None, resolution: str = "default",
                sampling: str | None = None, cache=None) -> jax.Array:
-    """β(s, θ_S, n; material) of eq. (21) (beta_num) as a differentiable JAX scalar.
+    """β(s, θ_S, n; material) of eq. (29) (beta_num) as a differentiable JAX scalar.
 
     Parameters
     ----------

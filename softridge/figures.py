@@ -47,27 +47,65 @@ QUICK_ENV = "SOFTRIDGE_QUICK"
 S_FULL = tuple(float(10.0**k) for k in np.arange(-2.0, 3.01, 0.5))  # 1e-2 … 1e3, half decades
 S_THIN = (float(10.0**3.5), 1e4)  # thin layers up to the issue's s = 1e4 (isochoric formulation)
 S_QUICK = (0.01, 1.0, 100.0, 1000.0)
-THETAS = (179.4, 120.0, 82.8)  # γ/γ_s = 0.0105, 1, 1.5: the panels of Fig. beta_lec_n
+THETAS = (179.4, 120.0, 82.8)  # γ/γ_s = 0.0105, 1, 1.5: the panels of Fig. 9 (beta_lec_n)
 THETAS_QUICK = (179.4, 120.0)
 N_VALUES = (0.1, 0.25, 0.5, 0.75)
 N_QUICK = (0.25, 0.5)
-I_M = (5.0, 10.0, 20.0, 50.0)  # Gent's extensibility limits (Figs. hr_gent, beta_gent)
+I_M = (5.0, 10.0, 20.0, 50.0)  # Gent's extensibility limits (Figs. 12 (hr_gent), 13 (beta_gent))
 I_M_QUICK = (10.0,)
 S_GENT = tuple(v for v in S_FULL if v >= 1.0) + S_THIN  # Gent = Neo-Hookean for thick layers
 S_GENT_QUICK = (100.0, float(10.0**2.5), 1000.0)
 
 
 def quick_default() -> bool:
-    """Quick mode from the environment: ``SOFTRIDGE_QUICK=1`` (notebooks, CI)."""
+    """Quick mode from the environment: ``SOFTRIDGE_QUICK=1`` (notebooks, CI).
+
+    Returns
+    -------
+    bool
+        True for "1", "true", "yes", "on" (any case), else False.
+    """
     return os.environ.get(QUICK_ENV, "").strip().lower() in ("1", "true", "yes", "on")
 
 
 def resolution(quick: bool) -> str:
+    """The mesh resolution of a mode: "coarse" when quick, else "default".
+
+    Parameters
+    ----------
+    quick : bool
+
+    Returns
+    -------
+    str
+
+    Example
+    -------
+    >>> resolution(True)
+    'coarse'
+    """
     return "coarse" if quick else "default"
 
 
 def gamma_ratio(theta_s):
-    """γ/γ_s = 2 cos(θ_S/2) (eq. 3), θ_S in degrees (`softridge.scene.surface_energy_ratio`)."""
+    """γ/γ_s = 2 cos(θ_S/2), eq. (4) of the paper (theta_s), θ_S in degrees.
+
+    The one implementation is `softridge.angles.surface_energy_ratio`.
+
+    Parameters
+    ----------
+    theta_s : float or array
+        θ_S in degrees.
+
+    Returns
+    -------
+    ndarray
+
+    Example
+    -------
+    >>> round(float(gamma_ratio(120.0)), 12)
+    1.0
+    """
     from .scene import surface_energy_ratio
 
     return surface_energy_ratio(np.asarray(theta_s, float))
@@ -75,8 +113,18 @@ def gamma_ratio(theta_s):
 
 # --------------------------------------------------------------------------- locating and running examples
 def examples_dir(folder=None) -> Path:
-    """The folder of example scripts: ``folder``, else ``$SOFTRIDGE_EXAMPLES``, else
-    ``./examples``, else the source checkout's ``examples/``.
+    """The folder of example scripts.
+
+    ``folder``, else ``$SOFTRIDGE_EXAMPLES``, else ``./examples``, else the source
+    checkout's ``examples/``: the first that holds a script declaring a paper figure.
+
+    Parameters
+    ----------
+    folder : str or Path, optional
+
+    Returns
+    -------
+    Path
 
     Raises
     ------
@@ -114,18 +162,69 @@ def _declarations(folder: Path, key: str) -> dict:
 
 
 def registry(folder=None) -> MappingProxyType:
-    """Figure label → script, in the paper's order, as the example files declare them."""
+    """Figure label → script, in the paper's order, as the example files declare them.
+
+    Parameters
+    ----------
+    folder : str or Path, optional
+        The examples folder (default: `examples_dir`'s search).
+
+    Returns
+    -------
+    MappingProxyType
+        Only the figures of :data:`PAPER_FIGURES` that some script declares.
+
+    Raises
+    ------
+    FileNotFoundError
+        As `examples_dir`.
+
+    Example
+    -------
+    >>> list(registry())[:2]                       # doctest: +SKIP
+    ['beta_lec_exp', 'schematic']
+    """
     found = _declarations(examples_dir(folder), "FIGURE")
     return MappingProxyType({k: found[k] for k in PAPER_FIGURES if k in found})
 
 
 def user_examples(folder=None) -> MappingProxyType:
-    """Example name → script of the examples that are not paper figures (``EXAMPLE = "<name>"``)."""
+    """Example name → script of the examples that are not paper figures (``EXAMPLE = "<name>"``).
+
+    Parameters
+    ----------
+    folder : str or Path, optional
+
+    Returns
+    -------
+    MappingProxyType
+
+    Raises
+    ------
+    FileNotFoundError
+        As `examples_dir`.
+    """
     return MappingProxyType(_declarations(examples_dir(folder), "EXAMPLE"))
 
 
 def load_example(name: str, folder=None) -> types.ModuleType:
-    """Import an example (a figure label, a user example name, or a file name) by path."""
+    """Import an example (a figure label, a user example name, or a file name) by path.
+
+    Parameters
+    ----------
+    name : str
+    folder : str or Path, optional
+
+    Returns
+    -------
+    module
+        Executed, not registered in ``sys.modules``.
+
+    Raises
+    ------
+    FileNotFoundError
+        When the examples folder or the example does not exist.
+    """
     path = registry(folder).get(name) or user_examples(folder).get(name) or examples_dir(folder) / name
     if not path.is_file():
         raise FileNotFoundError(f"softridge figures: no example {name!r} ({path} does not exist)")
@@ -146,11 +245,42 @@ def _select(only) -> list:
 
 
 def run_figures(out, quick: bool = False, only=None, cache_dir=None) -> dict:
-    """Run the figure examples into ``out/<name>/`` with one shared cache (``out/cache``
-    unless ``cache_dir``), time each and write ``out/figures.json``.
+    """Run the figure examples into ``out/<name>/``, time each and write ``out/figures.json``.
+
+    One shared cache of solves serves them all (``out/cache`` unless ``cache_dir``).
 
     A figure that raises is recorded (status "failed", the error) and the others still
-    run. Rerunning a subset (``only``) updates those rows of an existing figures.json.
+    run. Rerunning a subset (``only``) updates those rows of an existing figures.json
+    (of the same mode). Each runs inside `plotting.style`.
+
+    Parameters
+    ----------
+    out : str or Path
+        Output folder.
+    quick : bool
+        Coarse resolution and few points.
+    only : str or sequence of str, optional
+        Figure labels (default: all that the examples declare).
+    cache_dir : str or Path, optional
+        The shared cache of solves (default ``out/cache``).
+
+    Returns
+    -------
+    dict
+        What figures.json holds: quick, total_seconds, failed, figures (one row each:
+        name, status, seconds, files, numbers, error).
+
+    Raises
+    ------
+    ValueError
+        For an unknown figure label.
+    FileNotFoundError
+        When the examples folder cannot be found.
+
+    Example
+    -------
+    >>> run_figures("figures", quick=True, only="hr")["failed"]     # doctest: +SKIP
+    []
     """
     out = Path(out)
     names = _select(only)
@@ -194,7 +324,20 @@ def _merge(path: Path, rows: list, quick: bool) -> dict:
 
 
 def main(argv=None) -> int:
-    """``softridge figures --out DIR [--quick] [--only NAME ...]``: exit code 1 if a figure failed."""
+    """The command ``softridge figures --out DIR [--quick] [--only NAME ...] [--cache-dir DIR]``.
+
+    Uses the Agg backend and float64, runs `run_figures` and prints a table.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 1 if a figure failed, else 0.
+    """
     p = argparse.ArgumentParser(prog="softridge figures", description="Run every figure example of the paper.")
     p.add_argument("--out", type=Path, default=Path("figures"), help="output folder (default: figures)")
     p.add_argument("--quick", action="store_true", default=quick_default(),
@@ -205,9 +348,11 @@ def main(argv=None) -> int:
     import matplotlib
 
     from . import enable_x64
+    from .compilation import enable_compilation_cache
 
     matplotlib.use("Agg")  # the command writes files
     enable_x64()
+    enable_compilation_cache()
     summary = run_figures(args.out, quick=args.quick, only=args.only, cache_dir=args.cache_dir)
     for r in summary["figures"]:
         print(f"{r['name']:14s} {r['status']:6s} {r['seconds']:8.1f} s  {', '.join(r['files'])}")
@@ -217,12 +362,45 @@ def main(argv=None) -> int:
 
 # --------------------------------------------------------------------------- helpers for the examples
 def cache_path(out, cache_dir=None) -> Path:
-    """The shared cache: ``cache_dir``, else ``<out>/../cache`` (figures run side by side share it)."""
+    """The shared cache: ``cache_dir``, else ``<out>/../cache`` (figures run side by side share it).
+
+    Parameters
+    ----------
+    out : str or Path
+        One figure's output folder.
+    cache_dir : str or Path, optional
+
+    Returns
+    -------
+    Path
+
+    Example
+    -------
+    >>> cache_path("figures/hr").as_posix()
+    'figures/cache'
+    """
     return Path(cache_dir) if cache_dir is not None else Path(out).parent / "cache"
 
 
 def jsonable(value):
-    """Plain JSON values: numpy → Python, NaN/inf → None, tuples → lists, Paths → str."""
+    """Plain JSON values: numpy → Python, NaN/inf → None, tuples → lists, Paths → str.
+
+    Recursive through dicts (keys become str), lists and tuples.
+
+    Parameters
+    ----------
+    value : object
+
+    Returns
+    -------
+    object
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> jsonable({"a": np.arange(2), "b": float("nan"), "c": (1, np.float64(2.5))})
+    {'a': [0, 1], 'b': None, 'c': [1, 2.5]}
+    """
     if isinstance(value, dict):
         return {str(k): jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -239,8 +417,26 @@ def jsonable(value):
 
 
 def save(fig, out, name: str, numbers: dict) -> dict:
-    """Write ``<out>/<name>.png``, ``.pdf`` (the figure) and ``.json`` (``numbers``);
-    returns what the JSON holds (plain Python values, NaN as None), files under "files"."""
+    """Write ``<out>/<name>.png``, ``.pdf`` (the figure) and ``.json`` (``numbers``).
+
+    The figure is closed (`plotting.save_figure`).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    out : str or Path
+        Folder, created if missing.
+    name : str
+        File stem.
+    numbers : dict
+        The figure's key numbers.
+
+    Returns
+    -------
+    dict
+        What the JSON holds (plain Python values, NaN as None), the paths written under
+        "files".
+    """
     from .plotting import save_figure
 
     out = Path(out)
@@ -252,9 +448,31 @@ def save(fig, out, name: str, numbers: dict) -> dict:
 
 
 def sweep_options(quick: bool, out, cache_dir=None, workers: int | None = None) -> dict:
-    """The keywords every figure passes to `softridge.sweep`: the resolution of the mode,
-    the shared cache, and the workers — in quick mode one (this process: the JIT
-    caches of earlier figures are reused and no process is spawned for seconds of work)."""
+    """The keywords every figure passes to `softridge.sweep`.
+
+    The resolution of the mode, the shared cache, progress output outside quick mode,
+    and the workers — in quick mode one (this process: the JIT caches of earlier figures
+    are reused and no process is spawned for a short computation).
+
+    Parameters
+    ----------
+    quick : bool
+    out : str or Path
+        The figure's output folder.
+    cache_dir : str or Path, optional
+    workers : int, optional
+        Overrides the mode's choice.
+
+    Returns
+    -------
+    dict
+        resolution, cache_dir, workers, progress.
+
+    Example
+    -------
+    >>> sweep_options(True, "figures/hr")["workers"]
+    1
+    """
     return {"resolution": resolution(quick), "cache_dir": cache_path(out, cache_dir),
             "workers": 1 if (quick and workers is None) else workers, "progress": not quick}
 
@@ -262,8 +480,42 @@ def sweep_options(quick: bool, out, cache_dir=None, workers: int | None = None) 
 def ridge_solution(s: float, theta_s: float, *, resolution: str = "default", cache_dir=None,
                    model: str = "neo-hookean", I_m: float | None = None):
     """One whole static solution (mesh and fields), kept in the default `SolverCache`.
+
     With ``cache_dir`` it is the very entry of `softridge.sweep`'s cache, so figures
-    that draw fields (schematic, dissipation) share the solve with the curves over s."""
+    that draw fields (schematic, dissipation) share the solve with the curves over s.
+
+    Parameters
+    ----------
+    s : float
+        γ_s/(GH).
+    theta_s : float
+        θ_S in degrees.
+    resolution : str
+        Mesh preset.
+    cache_dir : str or Path, optional
+        The sweep's on-disk cache.
+    model : str
+        The law's name.
+    I_m : float, optional
+        Gent's I_m.
+
+    Returns
+    -------
+    RidgeSolution
+
+    Raises
+    ------
+    ValueError
+        For parameters out of range.
+    SolverError
+        When the solve fails.
+    RuntimeError
+        When the sweep's cache holds no solution after the sweep.
+
+    Example
+    -------
+    >>> sol = ridge_solution(1.0, 120.0, resolution="coarse")   # doctest: +SKIP
+    """
     from .resolution import get_resolution
     from .ridge import solution_for
     from .scene import as_scene
@@ -286,7 +538,22 @@ def ridge_solution(s: float, theta_s: float, *, resolution: str = "default", cac
 
 
 def loglog_slope(x, y) -> float:
-    """Least-squares slope of ln y against ln x over the finite, positive points (NaN if < 2)."""
+    """Least-squares slope of ln y against ln x over the finite, positive points.
+
+    Parameters
+    ----------
+    x, y : array_like
+
+    Returns
+    -------
+    float
+        NaN with fewer than two usable points.
+
+    Example
+    -------
+    >>> round(loglog_slope([1.0, 10.0, 100.0], [1.0, 100.0, 1e4]), 12)
+    2.0
+    """
     x, y = np.asarray(x, float), np.asarray(y, float)
     ok = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0)
     if ok.sum() < 2:
@@ -295,8 +562,28 @@ def loglog_slope(x, y) -> float:
 
 
 def log_parabola_minimum(s, values) -> dict:
-    """Minimum of a curve sampled at s: the parabola in ln s through the smallest sample
-    and its two neighbours (``interior`` False when the smallest sample is at an end)."""
+    """Minimum of a curve sampled at s, from a parabola in ln s.
+
+    The parabola goes through the smallest sample and its two neighbours.
+
+    Parameters
+    ----------
+    s : array_like
+        Increasing abscissae (> 0).
+    values : array_like
+        The curve; non-finite points are dropped.
+
+    Returns
+    -------
+    dict
+        beta_min, s_min and interior (False when the smallest sample is at an end: then
+        that sample itself; NaN for no finite point).
+
+    Example
+    -------
+    >>> log_parabola_minimum([0.1, 1.0, 10.0], [2.0, 1.0, 2.0])
+    {'beta_min': 1.0, 's_min': 1.0, 'interior': True}
+    """
     s, b = np.asarray(s, float), np.asarray(values, float)
     ok = np.isfinite(s) & np.isfinite(b)
     s, b = s[ok], b[ok]
@@ -312,13 +599,28 @@ def log_parabola_minimum(s, values) -> dict:
 
 
 def converged(ds, var: str):
-    """``ds[var]`` with the scenes whose solve failed (``converged == 0``) as NaN."""
+    """``ds[var]`` with the scenes whose solve failed (``converged == 0``) as NaN.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep result with a ``converged`` variable.
+    var : str
+
+    Returns
+    -------
+    xarray.DataArray
+    """
     return ds[var].where(ds["converged"] != 0)
 
 
 # --------------------------------------------------------------------------- command line of one example
-def _in_notebook() -> bool:
+def in_notebook() -> bool:
+    """Whether this runs in a Jupyter kernel (then an example shows its figures inline
+    instead of parsing the kernel's command line)."""
     return "ipykernel" in sys.modules
+
+
 
 
 def _arg_type(hint, default):
@@ -338,9 +640,25 @@ def _arg_type(hint, default):
 
 
 def cli(main, argv=None) -> dict:
-    """Run an example's ``main`` from the command line: one option per keyword
-    (``--out``, ``--quick``, ``--cache-dir``, …), typed from its annotations. In a
-    Jupyter kernel the defaults are used (the kernel's own argv is not ours)."""
+    """Run an example's ``main`` from the command line, in the paper style.
+
+    One option per keyword (``--out``, ``--quick``, ``--cache-dir``, …), typed from its
+    annotations; booleans get ``--flag/--no-flag``. In a Jupyter kernel the defaults
+    are used (the kernel's own argv is not ours) and the inline backend is kept;
+    elsewhere Agg. Prints the returned numbers and the files written.
+
+    Parameters
+    ----------
+    main : callable
+        The example's ``main``, keyword arguments with defaults.
+    argv : list of str, optional
+        Default: ``sys.argv[1:]``.
+
+    Returns
+    -------
+    dict
+        What ``main`` returned.
+    """
     hints = typing.get_type_hints(main)
     doc = (inspect.getmodule(main).__doc__ or "").strip() or None
     p = argparse.ArgumentParser(description=doc)
@@ -352,9 +670,9 @@ def cli(main, argv=None) -> dict:
         kind, nargs = _arg_type(hints.get(name), par.default)
         p.add_argument(flag, dest=name, type=kind, nargs=nargs, default=par.default,
                        help=f"default: {par.default!r}")
-    args = p.parse_args([] if _in_notebook() else argv)
+    args = p.parse_args([] if in_notebook() else argv)
     kwargs = {k: (tuple(v) if isinstance(v, list) else v) for k, v in vars(args).items()}
-    if not _in_notebook():
+    if not in_notebook():
         import matplotlib
 
         matplotlib.use("Agg")  # a script writes files; a notebook keeps its inline backend
@@ -369,25 +687,32 @@ def cli(main, argv=None) -> dict:
 
 
 # --------------------------------------------------------------------------- dissipation maps
-def map_grid(window: float, lines: int, points: int):
-    """(depths d = 1 − Y, X grid) of a map over |X| ≤ window, 0 < Y < 1: lines
-    geometric in d near the tip, uniform below; X geometric on both sides of the tip."""
-    depths = np.unique(np.concatenate([np.geomspace(2e-3, 0.05, lines // 3), np.linspace(0.05, 0.995, lines)]))
-    half = np.geomspace(1e-3, window, points)
-    return depths, np.concatenate([-half[::-1], [0.0], half])
-
-
-def fields_on_grid(fields, X, name: str) -> np.ndarray:
-    """One field of `softridge.dissipation_fields` (``power_density``, ``stored_energy_rate``
-    or ``dissipation_density``) interpolated along each sample line onto the abscissae
-    ``X``: an array (lines, len(X)) for a map over (X, Y = fields.Y)."""
-    values = getattr(fields, name)
-    return np.stack([np.interp(X, fields.X[i], values[i]) for i in range(values.shape[0])])
+# map_grid and fields_on_grid live in softridge.plotting (used by plot_field too)
+map_grid = plotting.map_grid
+fields_on_grid = plotting.fields_on_grid
 
 
 def even_fraction(fields, name: str = "power_density") -> float:
-    """‖f(X) + f(−X)‖₁ / (2‖f‖₁) over the sample lines: 0 for a field odd in X (the
-    elastic power density, n = 0), > 0 where the travelling wave breaks the symmetry."""
+    """‖f(X) + f(−X)‖₁ / (2‖f‖₁) over the sample lines: how far a field is from odd in X.
+
+    0 for a field odd in X (the elastic power density, n = 0), > 0 where the
+    travelling wave breaks the symmetry.
+
+    Parameters
+    ----------
+    fields : DissipationFields
+    name : str
+        The field (default ``"power_density"``).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        When the sample lines are not symmetric in X.
+    """
     f = getattr(fields, name)
     if not np.allclose(fields.X, -fields.X[:, ::-1]):
         raise ValueError("the sample lines are not symmetric in X")

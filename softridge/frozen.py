@@ -6,7 +6,23 @@ from collections.abc import Mapping
 
 
 def freeze(value):
-    """``value`` with every dict turned into a `FrozenDict` and every list into a tuple."""
+    """``value`` with every mapping turned into a `FrozenDict` and every list into a tuple.
+
+    Recursive; other values are returned as they are.
+
+    Parameters
+    ----------
+    value : object
+
+    Returns
+    -------
+    object
+
+    Example
+    -------
+    >>> freeze({"a": [1, {"b": 2}]})
+    FrozenDict({'a': (1, FrozenDict({'b': 2}))})
+    """
     if isinstance(value, Mapping):
         return FrozenDict({k: freeze(v) for k, v in value.items()})
     if isinstance(value, (list, tuple)):
@@ -15,7 +31,21 @@ def freeze(value):
 
 
 def thaw(value):
-    """The inverse of `freeze` for JSON: FrozenDicts → dicts, tuples → lists."""
+    """The inverse of `freeze`, for JSON: mappings → dicts, tuples and lists → lists.
+
+    Parameters
+    ----------
+    value : object
+
+    Returns
+    -------
+    object
+
+    Example
+    -------
+    >>> thaw(freeze({"a": [1, {"b": 2}]}))
+    {'a': [1, {'b': 2}]}
+    """
     if isinstance(value, Mapping):
         return {k: thaw(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -25,6 +55,21 @@ def thaw(value):
 
 class FrozenDict(Mapping):
     """A read-only dict (results are values: nothing a caller does changes them).
+
+    Hashable, picklable, equal to any mapping with the same items; ``d | other``
+    returns a new FrozenDict.
+
+    Parameters
+    ----------
+    data : mapping or iterable of pairs, optional
+        The items (copied).
+
+    Raises
+    ------
+    TypeError
+        On item assignment (``d[key] = value``: there is no ``__setitem__``).
+    AttributeError
+        On attribute assignment.
 
     Example
     -------
@@ -67,6 +112,20 @@ class FrozenDict(Mapping):
 
 
 def readonly(*arrays) -> None:
-    """Make module-level constant tables read-only (a stray in-place write fails loudly)."""
+    """Make module-level constant tables read-only, so that a stray in-place write fails loudly.
+
+    Parameters
+    ----------
+    *arrays : ndarray
+        Set to ``writeable = False`` in place.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> table = np.zeros(3)
+    >>> readonly(table)
+    >>> table.flags.writeable
+    False
+    """
     for a in arrays:
         a.flags.writeable = False

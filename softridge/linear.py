@@ -1,16 +1,18 @@
 """Linear (small-deformation) theory of the ridge on a layer of finite thickness.
 
 All lengths are in units of the layer thickness H; s = γ_s/(GH), γ/γ_s is the
-surface-energy ratio. K(Q) is the elastic kernel of the layer (Sec. 3.5).
+surface-energy ratio. K(Q) is the elastic kernel of the layer, eq. (31) of the paper
+(Sec. 3.4.1).
 
 * :func:`kernel` — K(Q) = (1/2Q)(sinh 2Q − 2Q)/(cosh 2Q + 2Q² + 1).
 * :func:`ridge_height` — h_r/H = (γ/γ_s) s (1/π) ∫₀^∞ K/(1 + s Q² K) dQ, whose
-  thin-layer limit is eq. (lin_ridgeheight), h_r/H ~ (γ/γ_s) s^{1/4}.
+  thin-layer limit is eq. (5) (lin_ridgeheight), h_r/H ~ (γ/γ_s) s^{1/4}.
 * :func:`surface_profile` — h(X)/H, the same integral with cos(QX); h(0) = h_r.
-* :func:`beta_hat` — the dissipation factor β̂ of eq. (beta_lin), as a positive
+* :func:`beta_hat` — the dissipation factor β̂ of eq. (30) (beta_lin), as a positive
   magnitude: β̂ = (γ/γ_s) s^{1+n} sin(nπ/2) (1/π) ∫₀^∞ K Q^{n+1}/(1 + s Q² K)² dQ
   (γ/(GH) = (γ/γ_s) s; the printed integrand over ℝ is even in Q).
-* :func:`beta_hat_inf` — its half-space limit β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2).
+* :func:`beta_hat_inf` — its half-space limit β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2),
+  eq. (32).
 
 Written in JAX: vectorised (s, n and X broadcast), differentiable with jax.grad,
 no overflow at large Q. Call softridge.enable_x64() first (float64).
@@ -34,8 +36,26 @@ _PANELS, _NODES = 96, 10
 
 
 def kernel(Q):
-    """K(Q) = (1/2Q) (sinh 2Q − 2Q)/(cosh 2Q + 2Q² + 1), without overflow at large Q
-    and without cancellation at small Q."""
+    """The elastic kernel of the layer, K(Q) = (1/2Q) (sinh 2Q − 2Q)/(cosh 2Q + 2Q² + 1), eq. (31).
+
+    Without overflow at large Q (written in e^{−2Q}) and without cancellation at small
+    Q (a series for Q < 0.5).
+
+    Parameters
+    ----------
+    Q : array
+        Wavenumber in units of 1/H, Q > 0.
+
+    Returns
+    -------
+    jax.Array
+        K → 1/(2Q) for Q → ∞ (the half-space), K ~ Q²/3 for Q → 0.
+
+    Example
+    -------
+    >>> round(float(kernel(1.0)), 6), round(float(100.0 * kernel(50.0)), 6)
+    (0.120291, 1.0)
+    """
     Q = jnp.asarray(Q)
     e2 = jnp.exp(-2.0 * Q)
     big = (1.0 - 4.0 * Q * e2 - e2 * e2) / (1.0 + (4.0 * Q * Q + 2.0) * e2 + e2 * e2) / (2.0 * Q)
@@ -60,9 +80,9 @@ def _log_grid(lo=_Q_LOW, hi=_Q_TAIL, panels=_PANELS, nodes=_NODES):
 _Q, _W = _log_grid()
 
 
-# The s each function accepts: where it keeps its accuracy (measured against mpmath). β̂
-# to ~1e-15 up to 1e8 (5e-3 wrong at 1e10, garbage beyond); h_r to 1e-13 up to 1e12 (its
-# log-Q grid starts at 1e-7; its tail term overflows for subnormal s); the profile's grid
+# The s each function accepts: where it keeps its accuracy against an arbitrary-precision
+# reference (mpmath). β̂ loses it beyond 1e8; h_r keeps it up to 1e12 (its log-Q grid
+# starts at 1e-7; its tail term overflows for subnormal s); the profile's grid
 # (1e-8 ≤ Q ≤ 1e20) covers 1e-12 … 1e16.
 S_RANGE_BETA, S_RANGE_HEIGHT, S_RANGE_PROFILE = (0.0, 1e8), (1e-300, 1e12), (1e-12, 1e16)
 X_MAX_PROFILE = 1e200  # |X| of surface_profile: the Filon phases h·X (h ≤ 1e20) must stay finite
@@ -70,7 +90,31 @@ GAMMA_RATIO_MAX = 2.0  # γ/γ_s = 2 cos(θ_S/2) ∈ (0, 2]
 
 
 def ridge_height(s, gamma_ratio):
-    """Linear-theory h_r/H for s = γ_s/(GH) (array, 1e-300 ≤ s ≤ 1e12) and γ/γ_s."""
+    """Linear-theory ridge height h_r/H = (γ/γ_s) s (1/π) ∫₀^∞ K/(1 + s Q² K) dQ.
+
+    Its thin-layer limit is eq. (5), h_r/H ~ (γ/γ_s) s^{1/4}.
+
+    Parameters
+    ----------
+    s : float or array
+        γ_s/(GH), 1e-300 ≤ s ≤ 1e12.
+    gamma_ratio : float or array
+        γ/γ_s ∈ (0, 2]; broadcasts against ``s``.
+
+    Returns
+    -------
+    jax.Array
+
+    Raises
+    ------
+    ValueError
+        For concrete inputs out of range or shapes that do not broadcast.
+
+    Example
+    -------
+    >>> round(float(ridge_height(1.0, 1.0)), 6)
+    0.158253
+    """
     check_range("s", s, *S_RANGE_HEIGHT, lo_closed=True, hi_closed=True)
     check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
     check_shapes(s=s, gamma_ratio=gamma_ratio)
@@ -82,12 +126,13 @@ def ridge_height(s, gamma_ratio):
 
 
 # ---------------------------------------------------------------------------
-# β̂ (eq. beta_lin). With f = K Q^{n+1}/(1+sQ²K)² and its half-space form
+# β̂ (eq. (30)). With f = K Q^{n+1}/(1+sQ²K)² and its half-space form
 # f∞ = ½ Q^n/(1+sQ/2)² (K → 1/2Q), ∫₀^∞ f∞ dQ = ½ (2/s)^{1+n} nπ/sin(nπ) exactly, and
 # s^{1+n} sin(nπ/2)/π times it is β̂_∞. The rest, g = f − f∞, vanishes to double
 # precision for Q > 30 (K − 1/2Q ~ Q e^{−2Q}), so it is a finite integral on a log grid
 # whatever s: the scale Q ~ 1/s lives only in the closed form. Below _B_LOW, g = −f∞
 # up to Q^{n+4}, integrated as a power series in u = s Q_LOW/2 (u ≤ 5e-3 for s ≤ 1e8).
+# (Q_LOW here is _B_LOW.)
 _B_LOW, _B_HIGH = 1e-10, 30.0
 _BQ, _BW = _log_grid(_B_LOW, _B_HIGH, 64, 10)
 _BLOGQ = np.log(_BQ)
@@ -95,7 +140,29 @@ readonly(_Q, _W, _BQ, _BW, _BLOGQ)
 
 
 def beta_hat_inf(n, gamma_ratio):
-    """Half-space limit of :func:`beta_hat`: β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2), n ∈ (0, 1)."""
+    """Half-space limit of :func:`beta_hat`: β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2), eq. (32).
+
+    Parameters
+    ----------
+    n : float or array
+        Chasset–Thirion exponent in (0, 1).
+    gamma_ratio : float or array
+        γ/γ_s ∈ (0, 2]; broadcasts against ``n``.
+
+    Returns
+    -------
+    jax.Array
+
+    Raises
+    ------
+    ValueError
+        For concrete inputs out of range or shapes that do not broadcast.
+
+    Example
+    -------
+    >>> round(float(beta_hat_inf(0.5, 1.0)), 6)
+    0.5
+    """
     check_range("n", n, *N_RANGE)
     check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
     check_shapes(n=n, gamma_ratio=gamma_ratio)
@@ -118,13 +185,38 @@ def _beta_hat(s, n):
 
 
 def beta_hat(s, n, gamma_ratio):
-    """Linear-theory dissipation factor β̂ of eq. (beta_lin), as a positive magnitude.
+    """Linear-theory dissipation factor β̂ of eq. (30), as a positive magnitude.
 
-    s = γ_s/(GH) > 0 and rheological exponent n ∈ (0, 1) broadcast against each other;
-    agrees with mpmath to ~1e-15 relative (measured, s ∈ [1e-3, 1e6]); finite for s down
-    to 1e-8 and up to 1e8 (larger s raise ValueError). For s → 0, β̂ → :func:`beta_hat_inf`
-    with a relative correction O(s^{1+n}). Jitted: repeated calls with the same shapes do not
-    recompile. Range checks run only on concrete (non-traced) inputs.
+    Computed as β̂_∞ plus a correction that is a finite integral on a fixed log-Q grid
+    (see the comments above): the scale Q ~ 1/s lives only in the closed form, and the
+    accepted range of s is where this keeps its accuracy.
+    For s → 0, β̂ → :func:`beta_hat_inf` with a relative correction O(s^{1+n}). Jitted:
+    repeated calls with the same shapes do not recompile. Range checks run only on
+    concrete (non-traced) inputs.
+
+    Parameters
+    ----------
+    s : float or array
+        γ_s/(GH), 0 < s ≤ 1e8.
+    n : float or array
+        Chasset–Thirion exponent in (0, 1).
+    gamma_ratio : float or array
+        γ/γ_s ∈ (0, 2]; all three broadcast against each other.
+
+    Returns
+    -------
+    jax.Array
+
+    Raises
+    ------
+    ValueError
+        For concrete inputs out of range (s > 1e8 included) or shapes that do not
+        broadcast.
+
+    Example
+    -------
+    >>> round(float(beta_hat(1.0, 0.5, 1.0)), 6)
+    0.449663
     """
     check_range("s", s, *S_RANGE_BETA, hi_closed=True)
     check_range("n", n, *N_RANGE)
@@ -211,12 +303,35 @@ def _surface_profile(X, s):
 def surface_profile(X, s, gamma_ratio):
     """Linear-theory surface displacement h(X)/H = (γ/γ_s) s (1/π) ∫₀^∞ K cos(QX)/(1 + sQ²K) dQ.
 
-    X (in units of H; h is even in X) and s = γ_s/(GH) > 0 broadcast against each other;
     h(0) = :func:`ridge_height`. Filon-type quadrature on a fixed log-Q grid (see the
-    comments above), so the accuracy does not degrade with X: ~1e-14 of h_r against
-    mpmath for s ∈ [1e-6, 1e6] and X up to 300. Memory scales as ~200·(32+16) doubles
-    per output point; chunk very large X arrays. Accepts s ∈ [1e-12, 1e16], |X| ≤ 1e200.
-    Range checks only on concrete inputs.
+    comments above), so the accuracy does not degrade with X. Memory scales as
+    ~200·(32+16) doubles per output point; chunk very large X arrays. Range checks only
+    on concrete inputs.
+
+    Parameters
+    ----------
+    X : float or array
+        Reference abscissa in units of H, |X| ≤ 1e200 (h is even in X).
+    s : float or array
+        γ_s/(GH), 1e-12 ≤ s ≤ 1e16.
+    gamma_ratio : float or array
+        γ/γ_s ∈ (0, 2]; all three broadcast against each other.
+
+    Returns
+    -------
+    jax.Array
+
+    Raises
+    ------
+    ValueError
+        For concrete inputs out of range or shapes that do not broadcast.
+
+    Example
+    -------
+    >>> from softridge import enable_x64
+    >>> enable_x64()  # the Q grid reaches 1e20: float32 overflows
+    >>> round(float(surface_profile(0.0, 1.0, 1.0)), 6)  # = ridge_height(1.0, 1.0)
+    0.158253
     """
     check_range("s", s, *S_RANGE_PROFILE, lo_closed=True, hi_closed=True)
     check_range("X", X, -X_MAX_PROFILE, X_MAX_PROFILE, lo_closed=True, hi_closed=True)
@@ -227,9 +342,11 @@ def surface_profile(X, s, gamma_ratio):
 
 
 def thick_layer_ridge_height(s):
-    """The x ln x law of thick layers: linear theory's limit of h_r γ_s/(γH) =
-    (s/π) ∫₀^∞ K/(1 + sQ²K) dQ → (s/π)(½ ln(1/s) + c) as s → 0, i.e.
-    h_r ≈ (γ/2πG) ln(GH/γ_s) + const (two-dimensional elasticity); c from `ridge_height`.
+    """The x ln x law of thick layers, linear theory's limit of h_r γ_s/(γH) as s → 0.
+
+    h_r γ_s/(γH) = (s/π) ∫₀^∞ K/(1 + sQ²K) dQ → (s/π)(½ ln(1/s) + c), i.e.
+    h_r ≈ (γ/2πG) ln(GH/γ_s) + const (two-dimensional elasticity); c from `ridge_height`
+    at s = 1e-8. NumPy, not JAX.
 
     Parameters
     ----------
@@ -240,6 +357,11 @@ def thick_layer_ridge_height(s):
     -------
     ndarray
         h_r γ_s/(γ H) of the limit law.
+
+    Example
+    -------
+    >>> round(float(thick_layer_ridge_height(1e-3)), 6)
+    0.001146
     """
     tiny = 1e-8
     c = math.pi * float(ridge_height(tiny, 1.0)) / tiny - 0.5 * math.log(1.0 / tiny)

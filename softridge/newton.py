@@ -20,6 +20,34 @@ from .linsolve import Factorization, polished_solve
 
 @dataclasses.dataclass(frozen=True)
 class NewtonOptions:
+    """Settings of `newton`.
+
+    Parameters
+    ----------
+    max_iterations : int
+        Newton steps before giving up.
+    rtol : float
+        Residual tolerance: ‖r‖₂ ≤ rtol · force scale (+ the problem's round-off floor).
+    step_tol : float
+        Converged also needs the last step ‖Δz‖∞ ≤ step_tol · (1 + ‖z‖∞), or a residual
+        that stopped halving below the tolerance.
+    armijo : float
+        Sufficient-decrease constant of the line search on ½‖r‖².
+    min_step_length : float
+        The line search gives up below this step length.
+    reuse_factorization : bool
+        Try GMRES preconditioned by the last factorisation before refactorising.
+    krylov_maxiter : int
+        GMRES restart length for the inexact steps.
+    backend : {"auto", "superlu", "pardiso"}
+        Sparse direct solver (`softridge.linsolve.Factorization`).
+
+    Example
+    -------
+    >>> NewtonOptions(max_iterations=40).rtol
+    1e-10
+    """
+
     max_iterations: int = 25
     rtol: float = 1e-10  # ‖r‖₂ ≤ rtol · force scale
     step_tol: float = 1e-9  # ‖Δz‖∞ ≤ step_tol · (1 + ‖z‖∞)
@@ -32,6 +60,30 @@ class NewtonOptions:
 
 @dataclasses.dataclass
 class NewtonStats:
+    """What one or several `newton` runs did (mutable: `merge` sums runs).
+
+    Parameters
+    ----------
+    converged : bool
+    iterations : int
+        Newton steps taken.
+    residual_history : list of float
+        ‖r‖₂ at every iterate.
+    step_history : list of float
+        ‖Δz‖∞ of every accepted step.
+    step_lengths : list of float
+        The line search's step length of every step.
+    factorizations : int
+        Sparse factorisations made.
+    krylov_iterations : int
+        GMRES iterations of the inexact steps.
+    times : dict
+        Seconds spent in "residual", "assembly", "factorization", "solve",
+        "line_search".
+    message : str
+        Why the run stopped ("converged", or what failed).
+    """
+
     converged: bool = False
     iterations: int = 0
     residual_history: list = dataclasses.field(default_factory=list)
@@ -45,6 +97,21 @@ class NewtonStats:
     message: str = ""
 
     def merge(self, other: "NewtonStats") -> None:
+        """Add another run's counts, histories and times to these, in place.
+
+        ``converged`` and ``message`` are left as they are.
+
+        Parameters
+        ----------
+        other : NewtonStats
+
+        Example
+        -------
+        >>> total = NewtonStats(iterations=2)
+        >>> total.merge(NewtonStats(iterations=3, residual_history=[1.0, 1e-12]))
+        >>> total.iterations, total.residual_history
+        (5, [1.0, 1e-12])
+        """
         self.iterations += other.iterations
         self.residual_history += other.residual_history
         self.step_history += other.step_history
@@ -57,7 +124,23 @@ class NewtonStats:
 
 @dataclasses.dataclass(frozen=True)
 class NewtonProblem:
-    """Callables on numpy vectors that define one nonlinear solve."""
+    """Callables on numpy vectors that define one nonlinear solve r(z) = 0.
+
+    Parameters
+    ----------
+    residual : callable
+        z ↦ r(z).
+    hessian : callable
+        z ↦ ∂r/∂z as a scipy sparse matrix.
+    hvp : callable
+        (z, v) ↦ (∂r/∂z) v, exact.
+    admissible : callable
+        z ↦ whether the state may be accepted (e.g. det F > 0, I < I_m).
+    force_scale : float
+        The size of the forces, > 0: the tolerance is relative to it.
+    residual_floor : float
+        Round-off level of ‖r‖ (cancelling internal forces), added to the tolerance.
+    """
 
     residual: Callable[[np.ndarray], np.ndarray]
     hessian: Callable[[np.ndarray], object]  # → scipy sparse matrix
@@ -69,9 +152,44 @@ class NewtonProblem:
 
 def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = NewtonOptions(),
            factor: Factorization | None = None):
-    """Solve r(z) = 0 from z0. Returns (z, stats, factorization at or near z).
+    """Solve r(z) = 0 from z0 by Newton–Krylov with a line search on ½‖r‖².
 
-    Never raises on non-convergence: ``stats.converged`` says, and callers decide.
+    Never raises on non-convergence: ``stats.converged`` says, and callers decide. An
+    initial state with a non-finite residual or an inadmissible one returns at once,
+    unconverged.
+
+    Parameters
+    ----------
+    problem : NewtonProblem
+    z0 : ndarray
+        Start (copied).
+    options : NewtonOptions
+    factor : Factorization, optional
+        A factorisation at or near z0, reused as preconditioner.
+
+    Returns
+    -------
+    z : ndarray
+        The last iterate.
+    stats : NewtonStats
+    factor : Factorization or None
+        The latest factorisation, at or near z.
+
+    Raises
+    ------
+    SolverError
+        When a Hessian cannot be factorised (singular).
+
+    Example
+    -------
+    >>> import numpy as np, scipy.sparse as sp
+    >>> problem = NewtonProblem(residual=lambda z: z + z**3 - 10.0,
+    ...                         hessian=lambda z: sp.csr_matrix(np.diag(1.0 + 3.0 * z**2)),
+    ...                         hvp=lambda z, v: (1.0 + 3.0 * z**2) * v,
+    ...                         admissible=lambda z: True, force_scale=10.0)
+    >>> z, stats, _ = newton(problem, np.array([1.0]), NewtonOptions(backend="superlu"))
+    >>> round(float(z[0]), 12), stats.converged
+    (2.0, True)
     """
     st = NewtonStats()
     T = st.times

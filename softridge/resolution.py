@@ -27,6 +27,8 @@ class Resolution:
     Parameters
     ----------
     name : str
+        The preset's name; a solution records it, and the β sampling of the same name
+        goes with it (`softridge.dissipation.sampling_for`).
     elements_per_arm : int
         Base-mesh elements along each arm of a tip ring (≥ 1).
     ring_ratio : float
@@ -34,7 +36,7 @@ class Resolution:
     column_growth : float
         Width ratio of successive columns beyond X = 1 (> 1).
     width_factor : float
-        Domain width W = width_factor · ridge width.
+        Domain width W = width_factor · ridge width (> 0).
     refinements : int
         Red refinements after the base level (≥ 1 gives the error estimate).
     tip_fraction : float
@@ -43,7 +45,8 @@ class Resolution:
     Raises
     ------
     ValueError
-        Naming the field out of range.
+        Naming the field out of range (a non-str name, a non-integer count, a growth
+        factor ≤ 1, …).
 
     Example
     -------
@@ -85,7 +88,26 @@ TIP_SIZE_CAP = 1e-3  # largest final tip element, units of H (thin layers)
 
 
 def get_resolution(resolution) -> Resolution:
-    """A `Resolution`, or the preset of that name ("coarse", "default", "fine")."""
+    """A `Resolution`, or the preset of that name ("coarse", "default", "fine").
+
+    Parameters
+    ----------
+    resolution : Resolution or str
+
+    Returns
+    -------
+    Resolution
+
+    Raises
+    ------
+    ValueError
+        For a name that is not a preset.
+
+    Example
+    -------
+    >>> get_resolution("fine").refinements
+    3
+    """
     if isinstance(resolution, Resolution):
         return resolution
     if not (isinstance(resolution, str) and resolution in PRESETS):
@@ -94,7 +116,25 @@ def get_resolution(resolution) -> Resolution:
 
 
 def ridge_width(scene: Scene) -> float:
-    """Horizontal extent of the ridge in units of H (thin layers: ~ (s/3)^{1/4})."""
+    """Horizontal extent ℓ of the ridge in units of H: max(1, (s/3)^{1/4}) · max(1, γ/γ_s).
+
+    Thin layers widen with the same s^{1/4} as the ridge height of eq. (5) of the paper
+    (lin_ridgeheight).
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    float
+
+    Example
+    -------
+    >>> from softridge.scene import Scene
+    >>> round(ridge_width(Scene(300.0, 150.0)), 12)
+    3.162277660168
+    """
     return max(1.0, (scene.s / 3.0) ** 0.25) * max(1.0, scene.gamma_ratio)
 
 
@@ -102,27 +142,105 @@ def tip_element_size(scene: Scene, res: Resolution) -> float:
     """Smallest element at the contact line on the final level, in units of H.
 
     The tip region is self-similar below the elastocapillary length γ_s/G = s H, so
-    the grading reaches tip_fraction·s. Thin layers stop at TIP_SIZE_CAP·H: finer tip
-    rings change h_r by < 1e-5 there (s = 300: 9e-6 between 1e-4 H and 1e-1 H) but
-    make the surface-tension-dominated tip elements (s/h ≫ 1) stiff for Newton.
+    the grading reaches tip_fraction·s. Thin layers stop at TIP_SIZE_CAP·H: there the
+    tip lies far below the elastocapillary length, finer tip rings barely change h_r,
+    and they would make the surface-tension-dominated tip elements (s/h ≫ 1) stiff for
+    Newton.
+
+    Parameters
+    ----------
+    scene : Scene
+    res : Resolution
+
+    Returns
+    -------
+    float
+        res.tip_fraction · min(s, TIP_SIZE_CAP/res.tip_fraction).
+
+    Example
+    -------
+    >>> from softridge.scene import Scene
+    >>> tip_element_size(Scene(1.0, 120.0), PRESETS["default"])
+    0.0001
+    >>> tip_element_size(Scene(100.0, 120.0), PRESETS["default"])
+    0.001
     """
     return res.tip_fraction * min(scene.s, TIP_SIZE_CAP / res.tip_fraction)
 
 
 def elements_across(scene: Scene, res: Resolution) -> int:
-    """Elements across the layer thickness: thin layers shear strongly (the ridge's
-    volume is drawn in sideways, u_X ≫ H at s ≥ 1e3), which needs more of them."""
+    """Elements across the layer thickness in the base mesh.
+
+    elements_per_arm · max(1, (s/100)^{1/4}), rounded up: thin layers shear strongly
+    (the ridge's volume is drawn in sideways, u_X ≫ H at large s), which needs more of
+    them.
+
+    Parameters
+    ----------
+    scene : Scene
+    res : Resolution
+
+    Returns
+    -------
+    int
+
+    Example
+    -------
+    >>> from softridge.scene import Scene
+    >>> [elements_across(Scene(s, 120.0), PRESETS["default"]) for s in (1.0, 1e4)]
+    [2, 7]
+    """
     return math.ceil(res.elements_per_arm * max(1.0, (scene.s / 100.0) ** 0.25))
 
 
 def mesh_key(scene: Scene, res: Resolution) -> tuple:
-    """Everything `scene_mesh` depends on: two scenes with equal keys get the same mesh
-    (so one can be warm-started from the other without changing the discretisation)."""
+    """Everything `scene_mesh` depends on: two scenes with equal keys get the same mesh.
+
+    So one can be warm-started from the other without changing the discretisation
+    (`softridge.ridge.solution_for`).
+
+    Parameters
+    ----------
+    scene : Scene
+    res : Resolution
+
+    Returns
+    -------
+    tuple
+        (res, tip element size, elements across, ridge width).
+
+    Example
+    -------
+    >>> from softridge.scene import Scene
+    >>> mesh_key(Scene(1.0, 150.0), PRESETS["default"]) == mesh_key(Scene(1.0, 170.0), PRESETS["default"])
+    True
+    """
     return (res, tip_element_size(scene, res), elements_across(scene, res), ridge_width(scene))
 
 
 def scene_mesh(scene: Scene, res: Resolution) -> Mesh:
-    """The base (level-0) mesh of a scene."""
+    """The base (level-0) mesh of a scene, sized by its length scales.
+
+    The innermost ring is sized so that ``res.refinements`` red refinements bring the
+    tip element to `tip_element_size` (the ring at most 0.05 H); the columns beyond X = 1
+    stay near-square across the ridge (X < 3ℓ) and then grow by ``res.column_growth``
+    up to the wall W = width_factor · ℓ.
+
+    Parameters
+    ----------
+    scene : Scene
+    res : Resolution
+
+    Returns
+    -------
+    Mesh
+
+    Example
+    -------
+    >>> from softridge.scene import Scene
+    >>> scene_mesh(Scene(1.0, 150.0), PRESETS["coarse"]).width > 16.0
+    True
+    """
     # The final level has elements 2^refinements smaller than the base.
     rho_min = tip_element_size(scene, res) * 2.0**res.refinements / math.sqrt(2.0)
     rho_min = min(rho_min, 0.05)

@@ -1,4 +1,5 @@
-"""`solve_ridge`: the static wetting ridge of one scene.
+"""`solve_ridge`: the static wetting ridge of one scene, the saddle point of 𝒰 of eq. (3)
+of the paper (ftot).
 
 Pipeline (each stage reuses the previous one):
   1. a base mesh sized to the scene's length scales (resolution.scene_mesh);
@@ -45,7 +46,30 @@ def _require_x64() -> None:
 
 
 def newton_problem(disc: Discretization, material, s: float, load: float) -> NewtonProblem:
-    """The NewtonProblem of one mesh, material, s and load (numpy in, numpy out)."""
+    """The NewtonProblem of one mesh, material, s and load (numpy in, numpy out).
+
+    Parameters
+    ----------
+    disc : Discretization
+    material : Material
+    s : float
+        γ_s/(GH).
+    load : float
+        γ/γ_s.
+
+    Returns
+    -------
+    NewtonProblem
+        Residual, sparse Hessian and Hessian-vector product of 𝒰; admissibility from
+        the material's strain margin; force scale ½ s·load (the point force) and a
+        round-off floor that grows with s and the number of unknowns.
+
+    Example
+    -------
+    >>> from softridge.materials import NeoHookean
+    >>> problem = newton_problem(disc, NeoHookean(), 1.0, 1.0)      # doctest: +SKIP
+    >>> z, stats, factor = newton(problem, z0)                      # doctest: +SKIP
+    """
     a, nf = disc.arrays, disc.n_full
     checks_strain = material.checks_admissibility
 
@@ -98,7 +122,7 @@ def solve_ridge(
     initial_guess: RidgeSolution | None = None,
     cache=None,
 ) -> RidgeSolution:
-    """Static wetting ridge of one scene: the saddle point of 𝒰, eq. (4) of the paper (ftot).
+    """Static wetting ridge of one scene: the saddle point of 𝒰, eq. (3).
 
     Parameters
     ----------
@@ -129,11 +153,16 @@ def solve_ridge(
     Returns
     -------
     RidgeSolution
+        Lengths in H, pressure in G, θ_S in degrees.
 
     Raises
     ------
     ValueError
         For parameters out of range, before any compute.
+    TypeError
+        When an options object or ``initial_guess`` is of the wrong type.
+    RuntimeError
+        When JAX is not in float64 (call `softridge.enable_x64` first).
     SolverError
         With diagnostics, when a solve does not converge.
 
@@ -178,9 +207,9 @@ def solve_ridge(
     except SolverError as err:
         err.diagnostics.update(level=0, dofs=disc.n_dofs, scene=params.to_dict())
         if params.s >= THIN_LAYER_S:
-            # measured: with the paper's W the stall load of thin layers falls with s
-            # (0.64 at s = 3162 on the coarse mesh) while the isochoric form reaches
-            # full load up to s = 1e4; a denser base mesh pushes either form further
+            # with the paper's W the stall load of thin layers falls with s, while the
+            # isochoric form reaches full load over the tested range; a denser base
+            # mesh pushes either form further
             err.diagnostics["suggestion"] = (
                 "thin layers (s ≳ 1e3) are sheared strongly; "
                 + ("the isochoric formulation (e.g. NeoHookean(formulation='isochoric'), the default) "
@@ -271,8 +300,8 @@ def _reenter_path(levels, fine, path, material, params, newton_options, continua
     """Continuation on the finer level when Newton at full load fails there.
 
     The interpolated full-load solution can be inadmissible on the finer mesh: its
-    quadrature points see the coarse polynomial between the coarse ones (measured:
-    det F = −0.18 at s = 1e4, θ_S = 82.8°; Ī = 3.7 > I_m = 3 for Gent at s = 1e3). The
+    quadrature points see the coarse polynomial between the coarse ones (det F < 0 on
+    strongly sheared thin layers, Ī > I_m for Gent near its limit). The
     equilibria at lower loads are less strained: start from the highest of them that
     is admissible and converges on this level, then continue in the load to the
     target (from rest if none does). Returns (z, factorization, start load, record).
@@ -343,17 +372,62 @@ def _warm_start(disc, material, params, guess: RidgeSolution, newton_options):
 
 
 def workspace(solution: RidgeSolution, cache=None):
-    """(Discretization, reduced state z, factorisation or None) of a solution's mesh:
-    what the solve kept in ``cache``, rebuilt when it is gone (a solution loaded from a
-    file, a cleared cache); the factorisation is then None."""
+    """The solver state of a solution: what the solve kept in ``cache``, or rebuilt.
+
+    Rebuilt when it is gone (a solution loaded from a file, a cleared cache); the
+    factorisation is then None (`factorization` makes one).
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+    cache : SolverCache, optional
+        Default: `default_cache()`.
+
+    Returns
+    -------
+    disc : Discretization
+        Of the solution's mesh.
+    z : ndarray
+        The solution's reduced state.
+    factor : Factorization or None
+        The factorised Hessian the solve left, if still cached.
+
+    Example
+    -------
+    >>> disc, z, factor = workspace(solve_ridge(1.0, 120.0))      # doctest: +SKIP
+    """
     cache = resolve_cache(cache)
     disc = cache.get("discretization", solution.mesh, lambda: discretize(solution.mesh))
     return disc, disc.reduce(solution.displacement, solution.pressure), cache.get("factorization", solution)
 
 
 def factorization(solution: RidgeSolution, cache=None, backend: str = "auto"):
-    """The factorised Hessian at a solution's state: the one its solve left in ``cache``,
-    else a fresh one (then kept there)."""
+    """The factorised Hessian at a solution's state.
+
+    The one its solve left in ``cache``, else a fresh one (then kept there). The
+    adjoint of the gradients back-substitutes with it.
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+    cache : SolverCache, optional
+        Default: `default_cache()`.
+    backend : {"auto", "superlu", "pardiso"}
+        For a fresh factorisation.
+
+    Returns
+    -------
+    Factorization
+
+    Raises
+    ------
+    SolverError
+        When the Hessian cannot be factorised.
+
+    Example
+    -------
+    >>> factor = factorization(solve_ridge(1.0, 120.0))           # doctest: +SKIP
+    """
     cache = resolve_cache(cache)
     disc, z, factor = workspace(solution, cache)
     if factor is None:
@@ -387,25 +461,39 @@ def resolve_ridge(
     ----------
     solution : RidgeSolution
     s, theta_s : float, optional
-        New values (default: the solution's).
+        New values (default: the solution's); s = γ_s/(GH), θ_S in degrees.
     material : Material, optional
         A new material of the same law and formulation.
     I_m : float, optional
         A new I_m for a Gent solution (a convenience).
     newton_options : NewtonOptions
     max_halvings : int
+        Halvings of the homotopy step before giving up (≥ 0).
     cache : SolverCache, optional
+        Where the solution's discretisation and factorisation are found (and the new
+        ones kept).
 
     Returns
     -------
     RidgeSolution
+        On the same mesh, with the original error estimate and no coarser-level field.
 
     Raises
     ------
-    ValueError, TypeError
-        For bad input (before any compute).
+    ValueError
+        For bad input (before any compute), or a material of another law or
+        formulation.
+    TypeError
+        When ``solution`` or ``newton_options`` is of the wrong type.
+    RuntimeError
+        When JAX is not in float64.
     SolverError
         When the homotopy stalls.
+
+    Example
+    -------
+    >>> sol = solve_ridge(1.0, 120.0)                          # doctest: +SKIP
+    >>> resolve_ridge(sol, theta_s=121.0).ridge_height         # doctest: +SKIP
     """
     if not isinstance(solution, RidgeSolution):
         raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
@@ -484,14 +572,16 @@ def solution_for(scene, resolution="default", cache=None) -> tuple[RidgeSolution
     """The solution of a scene, reusing what ``cache`` holds.
 
     The cached solution of this very scene; else a warm re-solve (`resolve_ridge`) from
-    a cached scene of the same law that has the very mesh a cold solve would build (same
-    s, resolution and ridge width: a fit changing I_m, or θ_S ≥ 120°); else a cold solve.
+    the nearest cached scene of the same law and formulation that has the very mesh a
+    cold solve would build (same s, resolution and ridge width: a fit changing I_m, or
+    θ_S with γ/γ_s ≤ 1); else a cold solve. The result is cached under the scene.
 
     Parameters
     ----------
     scene : Scene
     resolution : str or Resolution
     cache : SolverCache, optional
+        Default: `default_cache()`.
 
     Returns
     -------
@@ -500,8 +590,15 @@ def solution_for(scene, resolution="default", cache=None) -> tuple[RidgeSolution
 
     Raises
     ------
+    ValueError
+        For a resolution that is not a preset or a `Resolution`.
     SolverError
-        When the cold solve fails.
+        When the cold solve fails (a failed warm re-solve falls back to it).
+
+    Example
+    -------
+    >>> from softridge.scene import Scene
+    >>> sol, how = solution_for(Scene(1.0, 120.0))             # doctest: +SKIP
     """
     from .resolution import mesh_key
 
@@ -533,14 +630,26 @@ def solution_for(scene, resolution="default", cache=None) -> tuple[RidgeSolution
 
 
 def remember(solution: RidgeSolution, cache=None) -> None:
-    """Seed ``cache`` with a solution you already have (loaded from a file, solved with
-    custom options): `solution_for`, `beta_value` and the fit then use it.
+    """Seed ``cache`` with a solution you already have.
+
+    E.g. loaded from a file or solved with custom options: `solution_for`,
+    `beta_value` and the fit then use it.
 
     Parameters
     ----------
     solution : RidgeSolution
         Solved at a named resolution preset.
     cache : SolverCache, optional
+        Default: `default_cache()`.
+
+    Raises
+    ------
+    ValueError
+        When the solution's resolution is not the name of a preset.
+
+    Example
+    -------
+    >>> remember(RidgeSolution.load("ridge.json"))             # doctest: +SKIP
     """
     resolve_cache(cache).put("solution", (solution.scene, get_resolution(solution.resolution)), solution)
 

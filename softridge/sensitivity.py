@@ -2,7 +2,7 @@
 
 The generic rule of `softridge.implicit` applied to the ridge: the residual
 r(z; s, θ_S, material) = ∂𝒰/∂z of `softridge.energy`, with θ_S → γ/γ_s inside (so
-JAX carries the chain rule of eq. 3), the factorisation the solve left in the cache
+JAX carries the chain rule of eq. (4), theta_s), the factorisation the solve left in the cache
 as preconditioner. The derivatives are those of the discrete problem on the
 solution's fixed mesh (what a finite difference of `resolve_ridge` measures).
 """

@@ -5,6 +5,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
+import zipfile
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -163,11 +165,42 @@ class RidgeSolution:
         }
 
     # ---- persistence
-    def save(self, path) -> Path:
-        """Write everything to one ``.npz`` file (arrays plus a JSON header)."""
-        path = Path(path)
-        if path.suffix != ".npz":
-            path = path.with_suffix(".npz")
+    def to_vtk(self, path, fields=None) -> list:
+        """Write the deformed mesh with u, p and det F (and, given, the dissipation fields)
+        to ``path`` (.vtu or .xdmf) for ParaView: see `softridge.export.write_solution`.
+
+        Example
+        -------
+        >>> sol.to_vtk("ridge.vtu", fields=softridge.dissipation_fields(sol, 0.25))   # doctest: +SKIP
+        """
+        from .export import write_solution
+
+        return write_solution(self, path, fields)
+
+    def save(self, path):
+        """Write everything to one ``.npz`` file (arrays plus a JSON header).
+
+        Parameters
+        ----------
+        path : str, os.PathLike or binary file
+            The file (``.npz`` is appended to another suffix), or an open binary file.
+
+        Returns
+        -------
+        Path or file
+            Where it was written.
+
+        Example
+        -------
+        >>> import tempfile
+        >>> sol = solve_ridge(1.0, 120.0, resolution="coarse")  # doctest: +SKIP
+        >>> RidgeSolution.load(sol.save(tempfile.mkdtemp() + "/ridge")).ridge_height  # doctest: +SKIP
+        0.0866...
+        """
+        if not hasattr(path, "write"):
+            path = Path(path)
+            if path.suffix != ".npz":
+                path = path.with_suffix(".npz")
         meta = self.summary() | {
             "format_version": FORMAT_VERSION,
             "scene": self.scene.to_dict(),
@@ -191,41 +224,85 @@ class RidgeSolution:
     def load(cls, path) -> "RidgeSolution":
         """Read a solution written by `save` (formats 1 and 2).
 
+        Parameters
+        ----------
+        path : str, os.PathLike or binary file
+            The ``.npz`` file.
+
+        Returns
+        -------
+        RidgeSolution
+
         Raises
         ------
+        FileNotFoundError
+            When there is no such file.
         ValueError
-            When the file is not a softridge solution (naming the file).
+            Naming the file, when it is not a softridge solution: not an npz archive,
+            an npz without softridge's arrays or header, an unsupported format version.
+
+        Example
+        -------
+        >>> RidgeSolution.load("out/ridge.npz").ridge_height  # doctest: +SKIP
+        0.0866...
         """
-        with np.load(Path(path), allow_pickle=False) as f:
-            meta = json.loads(str(f["meta"]))
+        def oneline(err):
+            return " ".join(str(err).split())
+
+        name = getattr(path, "name", None) if hasattr(path, "read") else os.fspath(path)
+        where = f"{name or 'the file'}: not a softridge solution (an .npz written by RidgeSolution.save)"
+        try:
+            f = np.load(path if hasattr(path, "read") else Path(path), allow_pickle=False)
+        except (FileNotFoundError, IsADirectoryError, PermissionError):
+            raise
+        except (ValueError, OSError, EOFError, zipfile.BadZipFile) as err:
+            raise ValueError(f"{where}: {type(err).__name__}: {oneline(err)}") from None
+        if not isinstance(f, np.lib.npyio.NpzFile):
+            raise ValueError(f"{where}: a single .npy array, not an .npz archive")
+        with f:
+            missing = [k for k in ("meta", "nodes", "elements", "surface_edges", "displacement", "pressure")
+                       if k not in f.files]
+            if missing:
+                raise ValueError(f"{where}: missing {', '.join(missing)} (it holds {', '.join(f.files) or 'nothing'})")
+            try:
+                meta = json.loads(str(f["meta"]))
+                if not isinstance(meta, dict):
+                    raise ValueError(f"a JSON {type(meta).__name__}, not an object")
+            except ValueError as err:
+                raise ValueError(f"{where}: its header 'meta' is not JSON: {oneline(err)}") from None
             version = meta.get("format_version")
             if version not in (1, FORMAT_VERSION):
-                raise ValueError(f"{path}: unsupported softridge file format {version}")
-            # format 1 held model, I_m and, from 0.2 on, the formulation beside them
-            spec = meta["scene"] if version == FORMAT_VERSION else meta["parameters"] | {
-                "formulation": meta.get("formulation", "paper")}
-            mesh = Mesh(f["nodes"], f["elements"], int(meta["n_vertices"]), f["surface_edges"],
-                        float(meta["domain_width"]), int(meta["level"]))
-            return cls(
-                scene=Scene.from_dict(spec),
-                resolution=meta["resolution"],
-                mesh=mesh,
-                displacement=f["displacement"],
-                pressure=f["pressure"],
-                ridge_height=meta["ridge_height"],
-                tip_angle=meta["tip_angle_deg"],
-                error_estimate=meta["error_estimate"],
-                dofs=meta["dofs"],
-                newton_iterations=meta["newton_iterations"],
-                residual_history=tuple(meta["residual_history"]),
-                wall_time=meta["wall_time_s"],
-                converged=meta["converged"],
-                level_ridge_heights=tuple(meta["level_ridge_heights"]),
-                level_dofs=tuple(meta["level_dofs"]),
-                timings=meta["timings_s"],
-                continuation_loads=tuple(meta["continuation_loads"]),
-                previous_displacement=f["previous_displacement"] if "previous_displacement" in f else None,
-            )
+                raise ValueError(f"{name}: unsupported softridge file format {version!r} "
+                                 f"(this version reads 1 and {FORMAT_VERSION})")
+            try:
+                # format 1 held model, I_m and, from 0.2 on, the formulation beside them
+                spec = meta["scene"] if version == FORMAT_VERSION else meta["parameters"] | {
+                    "formulation": meta.get("formulation", "paper")}
+                mesh = Mesh(f["nodes"], f["elements"], int(meta["n_vertices"]), f["surface_edges"],
+                            float(meta["domain_width"]), int(meta["level"]))
+                return cls(
+                    scene=Scene.from_dict(spec),
+                    resolution=meta["resolution"],
+                    mesh=mesh,
+                    displacement=f["displacement"],
+                    pressure=f["pressure"],
+                    ridge_height=meta["ridge_height"],
+                    tip_angle=meta["tip_angle_deg"],
+                    error_estimate=meta["error_estimate"],
+                    dofs=meta["dofs"],
+                    newton_iterations=meta["newton_iterations"],
+                    residual_history=tuple(meta["residual_history"]),
+                    wall_time=meta["wall_time_s"],
+                    converged=meta["converged"],
+                    level_ridge_heights=tuple(meta["level_ridge_heights"]),
+                    level_dofs=tuple(meta["level_dofs"]),
+                    timings=meta["timings_s"],
+                    continuation_loads=tuple(meta["continuation_loads"]),
+                    previous_displacement=f["previous_displacement"] if "previous_displacement" in f else None,
+                )
+            except (KeyError, TypeError, ValueError, IndexError) as err:
+                raise ValueError(f"{where}: a damaged header or array ({type(err).__name__}: "
+                                 f"{oneline(err)})") from None
 
 
 def tip_angle(mesh: Mesh, u: np.ndarray) -> float:

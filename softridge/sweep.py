@@ -15,18 +15,34 @@ What a sweep computes is only what it was asked for:
 Parallel: scenes of one (θ_S, I_m) chain in s; chains (split into contiguous
 segments when there are fewer chains than workers) run on local processes
 (``concurrent.futures``, spawned, float64) or on a Dask ``distributed.Client``.
+Where spawned workers cannot start (a script read from standard input, a script that
+calls `sweep` outside ``if __name__ == "__main__":``), the sweep says so once
+(`ParallelFallbackWarning`) and runs in this process.
+
+Failures: a scene the solver refuses (`SolverError`) is cached as a failure; any other
+exception of a scene is recorded too (its type, message and where it was raised, with
+a warning) but not cached, so a rerun tries again. Everything the input alone decides
+(types, ranges, the output suffix, a cache directory that cannot be written) is refused
+before any scene is computed.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
 import dataclasses
+import importlib.util
 import json
 import math
 import multiprocessing
 import numbers
 import os
+import re
+import sys
 import time
+import traceback
+import warnings
+from collections.abc import Mapping
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import numpy as np
@@ -34,7 +50,7 @@ import numpy as np
 from .cache import SceneCache, scene_key
 from .checks import validate_n
 from .dissipation import Sampling, sampling_for
-from .errors import SolverError
+from .errors import ParallelFallbackWarning, SolverError
 from .materials import as_material
 from .resolution import Resolution, get_resolution, tip_element_size
 from .scene import Scene, as_scene, check_s, check_theta, surface_energy_ratio
@@ -75,6 +91,7 @@ class SceneResult:
     solved: bool  # a static solve ran (not from the cache)
     from_cache: bool  # every requested output came from the cache
     error: str | None = None
+    unexpected: bool = False  # the error is not a refusal of the solver (not cached)
 
 
 def _beta_key(sampling: Sampling, n: float) -> str:
@@ -153,15 +170,30 @@ def run_scene(task: SceneTask, start=None) -> SceneResult:
         if cache:  # a rerun reports it without solving again (retry_failed=True solves again)
             cache.store(task.key, {"failure": message})
         return SceneResult(stored, None, solved=True, from_cache=False, error=message)
+    except Exception as err:  # not a refusal of the solver: recorded with where it came from, never cached
+        return SceneResult(stored, None, solved=True, from_cache=False, error=_describe_exception(err),
+                           unexpected=True)
     if cache:
         cache.store(task.key, new, sol if solved else None)
     return SceneResult(stored | new, sol, solved=solved, from_cache=False)  # the next scene's start
 
 
+def _describe_exception(err: BaseException) -> str:
+    """``Type: message (at file:line in function)`` — the innermost frame of the traceback."""
+    text = f"{type(err).__name__}: {err}"
+    frames = traceback.extract_tb(err.__traceback__)
+    if frames:
+        f = frames[-1]
+        text += f" (at {os.path.basename(f.filename)}:{f.lineno} in {f.name})"
+    return text
+
+
 def _init_worker() -> None:
     from ._config import enable_x64
+    from .compilation import enable_compilation_cache
 
     enable_x64()  # the user asked for a sweep: its worker processes compute in float64
+    enable_compilation_cache()  # and load the kernels the others compiled (SOFTRIDGE_COMPILATION_CACHE)
 
 
 def run_scene_in_worker(task: SceneTask, start=None) -> SceneResult:
@@ -174,27 +206,96 @@ def run_scene_in_worker(task: SceneTask, start=None) -> SceneResult:
 # validation
 
 
+class _Invalid(ValueError):
+    """A bad argument of `sweep`, with the key it belongs to (`load_config` adds the file and line)."""
+
+    def __init__(self, key: str, message: str):
+        super().__init__(message)
+        self.key = key
+
+
+def _is_number(x) -> bool:
+    return isinstance(x, numbers.Real) and not isinstance(x, bool)
+
+
 def _values(name: str, values, check) -> tuple:
-    arr = np.atleast_1d(np.asarray(values, dtype=object))
+    if isinstance(values, (str, bytes, Mapping)) or values is None:
+        values = [values]  # one (bad) value: the check names it
+    try:
+        arr = np.atleast_1d(np.asarray(values, dtype=object))
+    except (TypeError, ValueError):
+        raise _Invalid(name, f"{name} must be one value or a non-empty 1-D sequence, got {values!r}") from None
     if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(f"{name} must be one value or a non-empty 1-D sequence, got {values!r}")
-    out = tuple(check(v) for v in arr)
+        raise _Invalid(name, f"{name} must be one value or a non-empty 1-D sequence, got {values!r}")
+    try:
+        out = tuple(check(v) for v in arr)
+    except (ValueError, TypeError) as err:
+        raise _Invalid(name, str(err)) from None
     if len(set(out)) != len(out):
-        raise ValueError(f"{name} has repeated values: {values!r}")
+        raise _Invalid(name, f"{name} has repeated values: {values!r}")
     return out
 
 
 def _check_outputs(outputs, n) -> tuple:
     if isinstance(outputs, str):
         outputs = (outputs,)
-    outputs = tuple(outputs)
-    bad = [o for o in outputs if o not in OUTPUTS]
+    what = f"outputs must be one of {OUTPUTS} or a non-empty list of them"
+    if outputs is None or isinstance(outputs, (bytes, Mapping)):
+        raise _Invalid("outputs", f"{what}, got {outputs!r}")
+    try:
+        outputs = tuple(outputs)
+    except TypeError:
+        raise _Invalid("outputs", f"{what}, got {outputs!r}") from None
+    bad = [o for o in outputs if not (isinstance(o, str) and o in OUTPUTS)]
     if bad or not outputs:
-        raise ValueError(f"outputs must be a non-empty selection of {OUTPUTS}, got {outputs!r}")
+        raise _Invalid("outputs", f"{what}, got {outputs!r}")
+    outputs = tuple(dict.fromkeys(outputs))  # each once, in the order given
     needs_n = [o for o in outputs if o in ("beta", "beta_linear", "beta_hat_inf")]
     if needs_n and n is None:
-        raise ValueError(f"outputs {needs_n} need the exponents n (n ∈ (0, 1))")
+        raise _Invalid("outputs", f"outputs {needs_n} need the exponents n (n ∈ (0, 1))")
     return outputs
+
+
+def _check_path(name: str, value) -> Path:
+    if isinstance(value, bool) or not isinstance(value, (str, os.PathLike)) or not os.fspath(value):
+        raise _Invalid(name, f"{name} must be a non-empty path (str or os.PathLike), got {value!r}")
+    return Path(value)
+
+
+def check_out_path(out, name: str = "out") -> Path:
+    """The path a sweep is saved to, checked before anything is computed.
+
+    Parameters
+    ----------
+    out : str or os.PathLike
+        A file ending in ``.nc`` (NetCDF) or ``.zarr``.
+    name : str
+        How the message names the parameter (``"out"``, ``"--out"``).
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    ValueError
+        Naming ``name``, for anything else (and for ``.zarr`` without the zarr package).
+
+    Example
+    -------
+    >>> check_out_path("beta.nc").suffix
+    '.nc'
+    """
+    try:
+        path = _check_path(name, out)
+    except _Invalid as err:
+        raise ValueError(str(err)) from None
+    if path.suffix not in (".nc", ".zarr"):
+        raise ValueError(f"{name} must end in .nc (NetCDF) or .zarr, got {str(path)!r}")
+    if path.suffix == ".zarr" and importlib.util.find_spec("zarr") is None:
+        raise ValueError(f"{name}: writing {str(path)!r} (a .zarr store) needs the zarr package "
+                         "(pip install zarr); or end it in .nc")
+    return path
 
 
 def cached_solution(s, theta_s, model: str = "neo-hookean", I_m=None, resolution="default", *, cache_dir):
@@ -213,8 +314,59 @@ def _check_workers(workers, client):
     if workers is None:
         return None
     if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
-        raise ValueError(f"workers must be an integer ≥ 1 or None (one per CPU core), got {workers!r}")
+        raise _Invalid("workers", f"workers must be an integer ≥ 1 or None (one per CPU core), got {workers!r}")
     return int(workers)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Arguments:
+    s: tuple
+    theta_s: tuple
+    I_m: tuple
+    n: tuple
+    outputs: tuple
+    resolution: Resolution
+    sampling: Sampling
+    cache: SceneCache | None
+    workers: int | None
+    materials: dict
+
+
+def _arguments(s, theta_s, n, I_m, model, outputs, resolution, sampling, progress, client, cache_dir, workers,
+               on_failure, retry_failed) -> _Arguments:
+    """Every argument of `sweep` checked (no compute); `_Invalid` names the key."""
+
+    def keyed(key, check, *args):
+        try:
+            return check(*args)
+        except _Invalid:
+            raise
+        except ValueError as err:
+            raise _Invalid(key, str(err)) from None
+
+    s_vals = _values("s", s, check_s)
+    theta_vals = _values("theta_s", theta_s, check_theta)
+    if model == "gent":
+        if I_m is None:
+            raise _Invalid("I_m", "I_m is required for model='gent' (allowed range I_m > 0)")
+        im_vals = _values("I_m", I_m, lambda v: as_material(model="gent", I_m=v).I_m)
+    else:
+        keyed("model" if I_m is None else "I_m", lambda: as_material(model=model, I_m=I_m))  # a stray I_m
+        im_vals = (None,)
+    outputs = _check_outputs(outputs, n)
+    n_vals = () if n is None else _values("n", n, validate_n)
+    res = keyed("resolution", get_resolution, resolution)
+    smp = keyed("sampling", sampling_for, res, sampling)
+    if not isinstance(progress, bool):
+        raise _Invalid("progress", f"progress must be True or False, got {progress!r}")
+    if not (isinstance(on_failure, str) and on_failure in ("raise", "record")):
+        raise _Invalid("on_failure", f"on_failure must be 'raise' or 'record', got {on_failure!r}")
+    if not isinstance(retry_failed, bool):
+        raise _Invalid("retry_failed", f"retry_failed must be True or False, got {retry_failed!r}")
+    workers = _check_workers(workers, client)
+    cache = None if cache_dir is None else keyed("cache_dir", SceneCache, _check_path("cache_dir", cache_dir))
+    materials = {im: as_material(model=model, I_m=im) for im in im_vals}
+    return _Arguments(s_vals, theta_vals, im_vals, n_vals, outputs, res, smp, cache, workers, materials)
 
 
 # ---------------------------------------------------------------------------
@@ -239,46 +391,86 @@ def sweep(
 ):
     """Requested outputs over the grid s × θ_S (degrees) × n × I_m, as an ``xarray.Dataset``.
 
-    outputs ⊂ {"ridge_height" (+ ridge_height_error), "tip_angle", "profile" (free
-    surface: profile_X, profile_x, profile_y over profile_point), "beta" (+ beta_error),
-    "beta_linear", "beta_hat_inf", "ridge_height_linear"}. Dimensions: s, theta_s, then
-    I_m (model="gent" only) and n (when given). ``converged`` (int8) is 0 where a scene
-    failed; with on_failure="raise" (default) a failure raises SolverError once the
-    other running scenes have finished and been cached, with on_failure="record" its
-    values are NaN, ``converged`` 0 and the message in ``attrs["failures"]``.
+    Parameters
+    ----------
+    s, theta_s : float or sequence of float
+        s = γ_s/(GH) and θ_S in degrees (no repeated values).
+    n : float or sequence of float, optional
+        Chasset–Thirion exponents in (0, 1); needed by "beta", "beta_linear", "beta_hat_inf".
+    I_m : float or sequence of float, optional
+        Gent's I_m (model="gent" only, and then required).
+    model : str
+        "neo-hookean" or "gent".
+    outputs : str or sequence of str
+        ⊂ {"ridge_height" (+ ridge_height_error), "tip_angle", "profile" (free surface:
+        profile_X, profile_x, profile_y over profile_point), "beta" (+ beta_error),
+        "beta_linear", "beta_hat_inf", "ridge_height_linear"}.
+    resolution : str or Resolution
+        Mesh preset of every static solve.
+    sampling : str or Sampling, optional
+        β's line sampling; defaults to the preset named like ``resolution``.
+    progress : bool
+        A tqdm progress bar.
+    client : dask.distributed.Client, optional
+        Run the scenes on a Dask cluster instead of local processes.
+    cache_dir : str or os.PathLike, optional
+        Keep solutions and outputs on disk: reruns and resumes reuse them. Failures
+        the solver reports are cached too: a rerun reports them without solving again.
+    workers : int, optional
+        Local processes (None: one per CPU core, at most one per scene to compute; 1: in
+        this process). Where spawned processes cannot start (the calling script read from
+        standard input, or an unguarded script) the sweep warns once
+        (`ParallelFallbackWarning`) and runs in this process.
+    on_failure : {"raise", "record"}
+        "raise": a failed scene raises SolverError once the other running scenes have
+        finished and been cached. "record": its values are NaN, ``converged`` 0 and the
+        message in ``attrs["failures"]``. Exceptions other than SolverError are recorded
+        in the same way (type, message and where they were raised; with a RuntimeWarning)
+        but not cached.
+    retry_failed : bool
+        Solve again the scenes whose failure is cached.
 
-    ``workers``: local processes (None: one per CPU core, at most one per scene to
-    compute; 1: in this process). ``client``: a dask.distributed.Client instead.
-    ``cache_dir``: keep solutions and outputs on disk (reruns and resumes reuse them).
-    Failures are cached too: a rerun reports them without solving again, unless
-    ``retry_failed=True``.
-    ``sampling`` (β) defaults to the preset named like ``resolution``.
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions s, theta_s, then I_m (model="gent" only) and n (when given);
+        ``converged`` (int8) is 0 where a scene failed; ``attrs`` count the scenes solved,
+        taken from the cache and failed, and hold the failures as JSON.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument, for bad input — before any scene is computed.
+    softridge.errors.CacheWriteError
+        (an OSError) Naming ``cache_dir``, when the cache cannot be written: before any
+        scene is computed for a directory that cannot be created or written, else at the
+        first write that fails (disk full); finished entries stay valid.
+    SolverError
+        With on_failure="raise", when a scene failed (diagnostics of every failure).
+
+    Example
+    -------
+    >>> ds = sweep([1.0, 2.0], 120.0, outputs="ridge_height_linear", progress=False)  # no solve
+    >>> ds.ridge_height_linear.dims
+    ('s', 'theta_s')
     """
     import xarray as xr
 
     from . import __version__, linear
 
     t_start = time.perf_counter()
-    s_vals = _values("s", s, check_s)
-    theta_vals = _values("theta_s", theta_s, check_theta)
-    if model == "gent":
-        if I_m is None:
-            raise ValueError("I_m is required for model='gent' (allowed range I_m > 0)")
-        im_vals = _values("I_m", I_m, lambda v: as_material(model="gent", I_m=v).I_m)
-    else:
-        as_material(model=model, I_m=I_m)  # names model or a stray I_m
-        im_vals = (None,)
-    outputs = _check_outputs(outputs, n)
-    n_vals = () if n is None else _values("n", n, validate_n)
-    res = get_resolution(resolution)
-    smp = sampling_for(res, sampling)
-    if on_failure not in ("raise", "record"):
-        raise ValueError(f"on_failure must be 'raise' or 'record', got {on_failure!r}")
-    if not isinstance(retry_failed, bool):
-        raise ValueError(f"retry_failed must be True or False, got {retry_failed!r}")
-    workers = _check_workers(workers, client)
-    cache = None if cache_dir is None else SceneCache(Path(cache_dir))
-    materials = {im: as_material(model=model, I_m=im) for im in im_vals}
+    if getattr(multiprocessing.current_process(), "_inheriting", False):
+        # a spawned worker re-running an unguarded script: end it quietly (one line); the
+        # sweep that started it falls back to one process and says why
+        raise SystemExit(f"softridge.sweep: worker process {os.getpid()} stops: it was asked to run a sweep while "
+                         "importing the main script (call softridge.sweep under `if __name__ == \"__main__\":`)")
+    try:
+        a = _arguments(s, theta_s, n, I_m, model, outputs, resolution, sampling, progress, client, cache_dir,
+                       workers, on_failure, retry_failed)
+    except _Invalid as err:
+        raise ValueError(str(err)) from None
+    s_vals, theta_vals, im_vals, n_vals, outputs = a.s, a.theta_s, a.I_m, a.n, a.outputs
+    res, smp, cache, workers, materials = a.resolution, a.sampling, a.cache, a.workers, a.materials
 
     static = tuple(o for o in outputs if o in STATIC_OUTPUTS)
     ns = n_vals if "beta" in outputs else ()
@@ -428,6 +620,39 @@ def _progress_bar(total: int, enabled: bool):
     return tqdm(total=total, disable=not enabled, unit="scene", desc="softridge sweep", leave=True)
 
 
+def _pool_unavailable() -> str | None:
+    """Why spawned worker processes cannot start in this process, or None.
+
+    A spawned worker imports the caller's ``__main__`` by name (``python -m``) or by its
+    file; without a file (``python -c``, a notebook, the REPL) it does not import it at
+    all. A ``__file__`` that is not a file (``<stdin>``) cannot be imported.
+    """
+    main = sys.modules.get("__main__")
+    if getattr(getattr(main, "__spec__", None), "name", None):
+        return None
+    path = getattr(main, "__file__", None)
+    if path is None:
+        return None
+    full = os.path.join(multiprocessing.process.ORIGINAL_DIR or os.getcwd(), path)
+    if not os.path.isfile(full):
+        return (f"the main script {path!r} is not a file (read from standard input?), so a spawned worker "
+                "cannot import it")
+    return None
+
+
+def _run_serial(pending: list, results: dict, record, cache) -> None:
+    """The chains in this process, in order, each scene from its neighbour's solution
+    (tasks already in ``results`` are skipped: a fallback after a pool broke)."""
+    for chain in pending:
+        start = chain[0][1]
+        for task, _ in chain:
+            r = results.get(task)
+            if r is None:
+                r = run_scene(task, start)
+                record(task, r)
+            start = r.solution if r.solution is not None else (task.key if cache else None)
+
+
 def _run(chains, cache, workers, client, progress, on_failure):
     """Run every chain; returns ({task: SceneResult}, counters)."""
     results = {}
@@ -452,9 +677,12 @@ def _run(chains, cache, workers, client, progress, on_failure):
         if todo:
             pending.append(todo)
     total = sum(len(c) for c in pending)
+    if cache is not None and total:
+        cache.check_writable()  # a directory that cannot be written is refused before any solve
     if workers is None and client is None:
         workers = max(1, min(os.cpu_count() or 1, total))
     bar = _progress_bar(total, progress)
+    unexpected = []
 
     def record(task, r: SceneResult):
         results[task] = r
@@ -463,6 +691,8 @@ def _run(chains, cache, workers, client, progress, on_failure):
         stats["warm_starts"] += int(bool(r.outputs.get("warm_start")) and r.solved)
         if r.error is not None:
             failed.append((task, r.error))
+            if r.unexpected:
+                unexpected.append((task, r.error))
         bar.update(1)
         bar.set_postfix_str(f"s={task.params.s:.3g} θ={task.params.theta_s:g}")
 
@@ -472,17 +702,37 @@ def _run(chains, cache, workers, client, progress, on_failure):
             _run_dask(client, _segments(pending, stats["workers"]), record)
         elif workers == 1 or total <= 1:
             stats["workers"] = 1
-            for chain in pending:
-                start = chain[0][1]
-                for task, _ in chain:
-                    r = run_scene(task, start)
-                    record(task, r)
-                    start = r.solution if r.solution is not None else (task.key if cache else None)
+            _run_serial(pending, results, record, cache)
         else:
-            stats["workers"] = workers
-            _run_processes(workers, _segments(pending, workers), record)
+            reason = _pool_unavailable()
+            if reason is None:
+                stats["workers"] = workers
+                before = len(results)
+                try:
+                    _run_processes(workers, _segments(pending, workers), record)
+                except BrokenProcessPool as err:
+                    if len(results) > before:  # workers ran scenes, then one died: not a start-up problem
+                        raise SolverError(
+                            f"a worker process of the sweep died while computing ({err}); "
+                            f"{len(results) - before} scene(s) had finished",
+                            {"workers": workers, "suggestion": "a worker killed by the system may have run out "
+                             "of memory: use fewer workers, or workers=1 to see the error in this process"},
+                        ) from None
+                    reason = ("the worker processes exited while starting (a script that calls softridge.sweep "
+                              "must do so under `if __name__ == \"__main__\":`)")
+            if reason is not None:
+                warnings.warn(f"softridge.sweep: cannot run on {workers} worker processes: {reason}; running the "
+                              f"{total} scene(s) in this process instead (workers=1 does so without this warning)",
+                              ParallelFallbackWarning, stacklevel=3)
+                stats["workers"] = 1
+                _run_serial(pending, results, record, cache)
     finally:
         bar.close()
+    if unexpected:
+        task, message = unexpected[0]
+        warnings.warn(f"softridge.sweep: {len(unexpected)} scene(s) raised an exception that is not a SolverError "
+                      f"(recorded as failed, not cached); first at s={task.params.s}, "
+                      f"theta_s={task.params.theta_s}: {message}", RuntimeWarning, stacklevel=3)
     if failed and on_failure == "raise":
         task, message = failed[0]
         raise SolverError(
@@ -547,63 +797,240 @@ CONFIG_KEYS = ("s", "theta_s", "n", "I_m", "model", "outputs", "resolution", "sa
                "on_failure", "retry_failed", "out")
 
 
+MAX_AXIS_POINTS = 100_000  # a geomspace/linspace table longer than this is a typo, not a sweep
+
+
 def _axis(name: str, value):
-    """A list, one number, or a table {geomspace|linspace = [start, stop, count]}."""
+    """A number, a list of numbers, or a table {geomspace|linspace = [start, stop, count]}
+    (TOML types only; the values' ranges are `sweep`'s to check)."""
     if isinstance(value, dict):
         if len(value) != 1 or next(iter(value)) not in ("geomspace", "linspace"):
-            raise ValueError(f"{name}: a table must be {{geomspace = [start, stop, count]}} or "
-                             f"{{linspace = [start, stop, count]}}, got {value!r}")
+            raise _Invalid(name, f"{name}: a table must be {{geomspace = [start, stop, count]}} or "
+                                 f"{{linspace = [start, stop, count]}}, got {value!r}")
         kind, spec = next(iter(value.items()))
-        if not (isinstance(spec, list) and len(spec) == 3 and isinstance(spec[2], int) and spec[2] >= 1):
-            raise ValueError(f"{name}.{kind} must be [start, stop, count] with an integer count ≥ 1, got {spec!r}")
-        return getattr(np, kind)(float(spec[0]), float(spec[1]), spec[2]).tolist()
+        key = f"{name}.{kind}"
+        if not (isinstance(spec, list) and len(spec) == 3):
+            raise _Invalid(name, f"{key}: must be [start, stop, count], got {spec!r}")
+        start, stop, count = spec
+        for label, x in (("start", start), ("stop", stop)):
+            if not _is_number(x):
+                raise _Invalid(name, f"{key}: {label} must be a number, got {x!r}")
+            if not math.isfinite(x):
+                raise _Invalid(name, f"{key}: {label} must be finite, got {x!r}")
+            if kind == "geomspace" and not x > 0:
+                raise _Invalid(name, f"{key}: {label} must be > 0, got {x!r}")
+        if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_AXIS_POINTS:
+            raise _Invalid(name, f"{key}: count must be an integer in [1, {MAX_AXIS_POINTS}], got {count!r}")
+        return getattr(np, kind)(float(start), float(stop), count).tolist()
+    if isinstance(value, list):
+        for i, v in enumerate(value):
+            if not _is_number(v):
+                raise _Invalid(name, f"{name}[{i}]: must be a number, got {v!r}")
+        return value
+    if not _is_number(value):
+        raise _Invalid(name, f"{name}: must be a number, a list of numbers or a table "
+                             f"{{geomspace|linspace = [start, stop, count]}}, got {value!r}")
     return value
 
 
+def _config_value(key: str, value):
+    """One TOML value of the right type (or `_Invalid` naming the key)."""
+    if key in ("s", "theta_s", "n", "I_m"):
+        return _axis(key, value)
+    if key in ("model", "resolution", "sampling", "on_failure"):
+        if not isinstance(value, str):
+            raise _Invalid(key, f"{key} must be a string, got {value!r}")
+    elif key == "outputs":
+        if not (isinstance(value, str) or (isinstance(value, list) and value
+                                           and all(isinstance(o, str) for o in value))):
+            raise _Invalid(key, f"outputs must be a string or a non-empty list of strings from {OUTPUTS}, "
+                                f"got {value!r}")
+    elif key in ("cache_dir", "out"):
+        if not (isinstance(value, str) and value):
+            raise _Invalid(key, f"{key} must be a path (a non-empty string), got {value!r}")
+    elif key == "workers":
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise _Invalid(key, f"workers must be an integer ≥ 1, got {value!r}")
+    elif key == "retry_failed":
+        if not isinstance(value, bool):
+            raise _Invalid(key, f"retry_failed must be true or false, got {value!r}")
+    return value
+
+
+def _key_line(text: str, key: str) -> int | None:
+    """The line (1-based) where a TOML file sets ``key`` (``key =``, ``key.x =``, ``[key]``)."""
+    pattern = rf"""^[ \t]*(?:\[[ \t]*)?["']?{re.escape(key)}["']?[ \t]*(?:=|\.|\])"""
+    m = re.search(pattern, text, re.MULTILINE)
+    return None if m is None else text.count("\n", 0, m.start()) + 1
+
+
 def load_config(path) -> dict:
-    """Keyword arguments of `sweep` (plus ``out``) from a TOML file; relative paths
-    are taken relative to the file. Unknown keys are an error (a typo is not ignored)."""
+    """Keyword arguments of `sweep` (plus ``out``) from a TOML file, checked.
+
+    Every key is a `sweep` argument (``s``, ``theta_s`` and ``n``/``I_m`` as a number, a
+    list or a table ``{geomspace|linspace = [start, stop, count]}``), plus ``out`` (the
+    result file, ``.nc`` or ``.zarr``). Relative paths (``cache_dir``, ``out``) are taken
+    relative to the file. Unknown keys are an error (a typo is not ignored). Everything
+    `sweep` would refuse is refused here, with the file and line.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file (UTF-8).
+
+    Returns
+    -------
+    dict
+        The keyword arguments (``out`` included when given).
+
+    Raises
+    ------
+    ValueError
+        For a file that is not UTF-8 or not TOML (naming the file), and for a bad key
+        or value: the message starts with the key and names the file and line, e.g.
+        ``s.geomspace: start must be > 0, got 0.0 (beta.toml, line 1)``.
+    OSError
+        When the file cannot be read.
+
+    Example
+    -------
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "beta.toml"
+    >>> _ = p.write_text('s = {geomspace = [0.1, 10.0, 3]}\\ntheta_s = 120.0\\noutputs = "ridge_height"\\n')
+    >>> load_config(p)["s"]
+    [0.1, 1.0, 10.0]
+    """
+    import inspect
     import tomllib
 
     path = Path(path)
-    with path.open("rb") as f:
-        try:
-            cfg = tomllib.load(f)
-        except tomllib.TOMLDecodeError as err:
-            raise ValueError(f"{path}: not valid TOML: {err}") from None
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        raise ValueError(f"{path}: not UTF-8 text (byte {raw[err.start]:#04x} at offset {err.start}); "
+                         "a sweep configuration is a UTF-8 TOML file") from None
+    try:
+        cfg = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ValueError(f"{path}: not valid TOML: {err}") from None
+
+    def where(key):
+        line = _key_line(text, key) if key is not None else None
+        return f" ({path}, line {line})" if line else f" ({path})"
+
     unknown = sorted(set(cfg) - set(CONFIG_KEYS))
     if unknown:
-        raise ValueError(f"{path}: unknown keys {unknown}; allowed: {list(CONFIG_KEYS)}")
+        raise ValueError(f"{unknown[0]}: unknown key{where(unknown[0])}; allowed: {list(CONFIG_KEYS)}"
+                         + (f" (unknown: {unknown})" if len(unknown) > 1 else ""))
     for k in ("s", "theta_s"):
         if k not in cfg:
-            raise ValueError(f"{path}: {k!r} is required")
-    for k in ("s", "theta_s", "n", "I_m"):
-        if k in cfg:
-            cfg[k] = _axis(k, cfg[k])
-    for k in ("cache_dir", "out"):
-        if k in cfg:
-            cfg[k] = str(path.parent / cfg[k])
+            raise ValueError(f"{k}: required{where(None)}")
+    try:
+        cfg = {k: _config_value(k, v) for k, v in cfg.items()}
+        for k in ("cache_dir", "out"):
+            if k in cfg:
+                cfg[k] = str(path.parent / cfg[k])
+        if "out" in cfg:
+            try:
+                check_out_path(cfg["out"])
+            except ValueError as err:
+                raise _Invalid("out", str(err)) from None
+        defaults = {k: p.default for k, p in inspect.signature(sweep).parameters.items()
+                    if p.default is not inspect.Parameter.empty}
+        args = defaults | {k: v for k, v in cfg.items() if k != "out"}
+        _arguments(**{k: args[k] for k in inspect.signature(_arguments).parameters})
+    except _Invalid as err:
+        raise ValueError(f"{err}{where(err.key)}") from None
     return cfg
 
 
 def save_sweep(ds, path) -> Path:
-    """Write a sweep's Dataset: ``.nc`` → NetCDF, ``.zarr`` → zarr (needs the zarr package)."""
-    path = Path(path)
+    """Write a sweep's Dataset: ``.nc`` → NetCDF, ``.zarr`` → zarr (needs the zarr package).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        What `sweep` returned.
+    path : str or os.PathLike
+        Ends in ``.nc`` or ``.zarr``; its folder is created.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    ValueError
+        For another suffix (before anything is written).
+    OSError
+        When the file cannot be written.
+
+    Example
+    -------
+    >>> import tempfile
+    >>> ds = sweep([1.0], 120.0, outputs="ridge_height_linear", progress=False)
+    >>> save_sweep(ds, tempfile.mkdtemp() + "/h.nc").suffix
+    '.nc'
+    """
+    path = check_out_path(path, "path")
     path.parent.mkdir(parents=True, exist_ok=True)
     if path.suffix == ".zarr":
         ds.to_zarr(path, mode="w")
-    elif path.suffix == ".nc":
-        ds.to_netcdf(path)
     else:
-        raise ValueError(f"out must end in .nc (NetCDF) or .zarr, got {str(path)!r}")
+        ds.to_netcdf(path)
     return path
 
 
 def load_sweep(path):
-    """The Dataset saved by `save_sweep` (loaded into memory; the file is closed)."""
+    """The Dataset saved by `save_sweep` (loaded into memory; the file is closed).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A NetCDF file, or a ``.zarr`` store.
+
+    Returns
+    -------
+    xarray.Dataset
+
+    Raises
+    ------
+    FileNotFoundError
+        When there is no such file.
+    ValueError
+        Naming the file, when it is not a NetCDF file (or zarr store) xarray can read.
+    ImportError
+        For a ``.zarr`` store without the zarr package.
+
+    Example
+    -------
+    >>> import tempfile
+    >>> ds = sweep([1.0], 120.0, outputs="ridge_height_linear", progress=False)
+    >>> float(load_sweep(save_sweep(ds, tempfile.mkdtemp() + "/h.nc")).ridge_height_linear[0, 0]) > 0
+    True
+    """
     import xarray as xr
 
-    path = Path(path)
-    opener = xr.open_zarr if path.suffix == ".zarr" else xr.open_dataset
-    with opener(path) as ds:
-        return ds.load()
+    try:
+        path = _check_path("path", path)
+    except _Invalid as err:
+        raise ValueError(str(err)) from None
+    if not path.exists():
+        raise FileNotFoundError(f"path: no such file {str(path)!r}")
+    if path.suffix == ".zarr":
+        try:
+            import zarr  # noqa: F401
+        except ImportError:
+            raise ImportError(f"{path}: reading a .zarr store needs the zarr package (pip install zarr)") from None
+        opener = xr.open_zarr
+    else:
+        opener = xr.open_dataset
+    try:
+        with opener(path) as ds:
+            return ds.load()
+    except PermissionError:
+        raise
+    except (ValueError, TypeError, KeyError, OSError) as err:
+        raise ValueError(f"{path}: not a sweep file xarray can read ({type(err).__name__}: "
+                         f"{' '.join(str(err).split())})") from None

@@ -1,4 +1,4 @@
-"""The tip of a solved ridge against the fold-map asymptotics, eq. (22) (epsilonasymptotic).
+"""The tip of a solved ridge against the fold-map asymptotics, eq. (34) of the paper (epsilonasymptotic).
 
 A scene-level check on top of `softridge.dissipation` (the numerical ε) and
 `softridge.asymptotics` (the closed form), which stays free of the solver.
@@ -19,7 +19,27 @@ from .solution import RidgeSolution
 
 @dataclasses.dataclass(frozen=True)
 class TipComparison:
-    """Numerical ε against eq. (epsilonasymptotic) at points (R, Φ) near the tip."""
+    """Numerical ε against eq. (34) at points (R, Φ) near the tip.
+
+    Parameters
+    ----------
+    R : ndarray
+        Reference distances to the tip, units of H.
+    Phi : float
+        The reference polar angle, radians.
+    epsilon : ndarray
+        Numerical ε at (R, Φ), in the units of α (eq. (26) (alpha_def)).
+    epsilon_asymptotic : ndarray
+        Eq. (34) there, same units.
+    ratio : ndarray
+        epsilon / epsilon_asymptotic.
+    exponent : float
+        Fitted d ln|ε| / d ln R (NaN for a single R).
+    expected_exponent : float
+        −(1 + n).
+    n : float
+        The Chasset–Thirion exponent.
+    """
 
     R: np.ndarray  # reference distance to the tip, units of H
     Phi: float
@@ -32,7 +52,7 @@ class TipComparison:
 
 
 def compare_tip(solution, n, R=None, Phi: float = -2.0, sampling="default", cache=None) -> TipComparison:
-    """Compare the numerical dissipation density with eq. (22) (epsilonasymptotic).
+    """Compare the numerical dissipation density with eq. (34).
 
     Parameters
     ----------
@@ -41,11 +61,13 @@ def compare_tip(solution, n, R=None, Phi: float = -2.0, sampling="default", cach
         Chasset–Thirion exponent in (0, 1).
     R : array, optional
         Reference distances to the tip in units of H (default: 9 values log-spaced over
-        1e-3 … 1e-2 γ_s/G, the range of Fig. 9a); ε is taken on lines at depths −R sin Φ
-        and interpolated in X at R cos Φ (mirror image for Φ < −π/2).
+        1e-3 … 1e-2 γ_s/G, the range of Fig. 8a (fig:asymptotics)); ε is taken on lines
+        at depths −R sin Φ and interpolated in X at R cos Φ (on the mirrored half line
+        for Φ < −π/2).
     Phi : float
-        Reference polar angle in (−π, 0).
+        Reference polar angle in (−π, 0), a scalar (default −2.0, as in Fig. 8a).
     sampling : str or Sampling
+        Points per line (`softridge.dissipation.dissipation_fields`).
     cache : SolverCache, optional
 
     Returns
@@ -54,8 +76,17 @@ def compare_tip(solution, n, R=None, Phi: float = -2.0, sampling="default", cach
 
     Raises
     ------
-    TypeError, ValueError
-        For a non-solution or R, Φ out of range.
+    TypeError
+        For a non-solution.
+    ValueError
+        For n out of range, R not a positive number or non-empty 1-D array within
+        [4 tip elements, 0.5 H], Φ not a scalar in (−π, 0), or lines closer to the
+        surface than 1e-12 H.
+
+    Example
+    -------
+    >>> cmp = compare_tip(solve_ridge(1.0, 120.0), 0.25)       # doctest: +SKIP
+    >>> cmp.exponent, cmp.expected_exponent                    # doctest: +SKIP
     """
     if not isinstance(solution, RidgeSolution):
         raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")

@@ -95,3 +95,41 @@ def test_cli_bad_input_exit_code():
     cmd = [sys.executable, "-m", "softridge.cli", "ridge", "--s", "-1", "--theta", "120"]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     assert proc.returncode == 2 and "s (= γ_s/(GH))" in proc.stderr
+
+
+def test_load_names_the_file_that_is_not_a_solution(solve, tmp_path):
+    good = solve(1.0, 120.0).save(tmp_path / "good")
+    arrays = dict(np.load(good))
+    text = tmp_path / "text.npz"
+    text.write_text("hello")
+    truncated = tmp_path / "truncated.npz"
+    truncated.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
+    foreign = tmp_path / "foreign.npz"
+    np.savez(foreign, a=np.arange(3))
+    nometa = tmp_path / "nometa.npz"
+    np.savez(nometa, **(arrays | {"meta": np.array("{oops")}))
+    newer = tmp_path / "newer.npz"
+    np.savez(newer, **(arrays | {"meta": np.array(json.dumps({"format_version": 99}))}))
+    damaged = tmp_path / "damaged.npz"
+    meta = json.loads(str(arrays["meta"]))
+    del meta["ridge_height"]
+    np.savez(damaged, **(arrays | {"meta": np.array(json.dumps(meta))}))
+    single = tmp_path / "single.npy"
+    np.save(single, np.arange(3))
+    cases = [
+        (text, r"not a softridge solution .*: ValueError: This file contains pickled"),
+        (truncated, r"not a softridge solution .*: BadZipFile"),
+        (foreign, r"not a softridge solution .*: missing meta, nodes, elements, surface_edges, displacement, "
+                  r"pressure \(it holds a\)$"),
+        (nometa, r"not a softridge solution .*: its header 'meta' is not JSON"),
+        (newer, r"unsupported softridge file format 99"),
+        (damaged, r"not a softridge solution .*: a damaged header or array \(KeyError: 'ridge_height'\)"),
+        (single, r"not a softridge solution .*: a single \.npy array"),
+    ]
+    for path, match in cases:
+        with pytest.raises(ValueError, match=match) as info:
+            softridge.RidgeSolution.load(path)
+        assert str(info.value).startswith(f"{path}: "), str(info.value)
+    with pytest.raises(FileNotFoundError):
+        softridge.RidgeSolution.load(tmp_path / "missing.npz")
+    assert softridge.RidgeSolution.load(good).ridge_height == solve(1.0, 120.0).ridge_height

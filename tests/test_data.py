@@ -109,7 +109,10 @@ BAD = [
     (HEAD + SCENE + "H [um],beta\n1,inf\n", r"data row 1 \(line 6\), column 'beta': must be finite"),
     (HEAD + SCENE + "H [um],beta\n1,0.5\n0,0.5\n", r"data row 2 \(line 7\), column 'H \[um\]': thickness must be > 0"),
     (HEAD + SCENE + "GH/gamma_s,beta\n-1,0.5\n", r"data row 1 \(line 6\), column 'GH/gamma_s': thickness must be > 0"),
-    (HEAD + SCENE + "H [um],beta\n1,-0.5\n", r"data row 1 \(line 6\), column 'beta': beta must be >= 0"),
+    (HEAD + SCENE + "H [um],beta\n1,-0.5\n", r"data row 1 \(line 6\), column 'beta': beta must be > 0, got '-0.5'"),
+    (HEAD + SCENE + "H [um],beta\n1,0.5\n2,0\n", r"data row 2 \(line 7\), column 'beta': beta must be > 0, got '0'"),
+    (HEAD + SCENE + "H [um],beta\n1,0.5\n2,-0.0\n", r"data row 2 \(line 7\), column 'beta': beta must be > 0"),
+    (HEAD + SCENE + "H [um],beta\n1,0.5\n2,NaN\n", r"data row 2 \(line 7\), column 'beta': must be finite, got 'NaN'"),
     (HEAD + SCENE + "H [um],beta,beta_err\n1,0.5,0\n", r"data row 1 \(line 6\), column 'beta_err': .* must be > 0"),
     (HEAD + SCENE + "H [um],beta,beta_err\n1,0.5,-0.1\n", r"data row 1 \(line 6\), column 'beta_err'"),
     (HEAD + SCENE + "H [um],beta\n1,0.5,3\n", r"data row 1 \(line 6\): 3 cells, but the header has 2 columns"),
@@ -188,7 +191,7 @@ def _assert_same(a: BetaData, b: BetaData, rtol=1e-15):
 @pytest.mark.parametrize("unit", ["m", "mm", "um", "\u00b5m", "\u03bcm", "nm", "GH/gamma_s"])
 def test_round_trip(tmp_path, unit):
     H = np.array([3.6e-6, 36e-6, 0.36e-3, 1.234567e-5])
-    d = make_beta_data([0.7, 0.5, 0.31, 0.0], H=H, beta_err=[0.01, 0.02, 0.03, 0.04], G=1e3, gamma_s=0.036,
+    d = make_beta_data([0.7, 0.5, 0.31, 1e-3], H=H, beta_err=[0.01, 0.02, 0.03, 0.04], G=1e3, gamma_s=0.036,
                        theta_s=120.0, synthetic=True, model="gent", I_m=10.0, n=0.25,
                        notes=["made by softridge", "multi\nline"], thickness_unit=unit)
     np.testing.assert_allclose(d.s, [10.0, 1.0, 0.1, 0.036 / (1e3 * 1.234567e-5)], rtol=1e-15)
@@ -234,7 +237,8 @@ def test_make_beta_data_accepts_pint(tmp_path):
         ({"s": [1.0], "H": [1e-6]}, r"exactly one of s .* or H"),
         ({}, r"exactly one of s .* or H"),
         ({"H": [1e-6]}, r"H \(thickness, m\) needs G \(Pa\) and gamma_s"),
-        ({"s": [1.0], "beta": [-0.1]}, r"beta\[0\] must be >= 0"),
+        ({"s": [1.0], "beta": [-0.1]}, r"beta\[0\] must be > 0"),
+        ({"s": [1.0, 2.0], "beta": [0.1, 0.0]}, r"beta\[1\] must be > 0, got 0\.0"),
         ({"s": [1.0, 0.0], "beta": [0.1, 0.2]}, r"s\[1\] must be > 0"),
         ({"s": [1.0, math.nan], "beta": [0.1, 0.2]}, r"s\[1\] must be finite"),
         ({"s": [1.0, 2.0]}, r"beta has 1 values but s has 2"),
@@ -273,3 +277,16 @@ def test_documented_names():
     assert "GH/gamma_s" in data.THICKNESS_COLUMNS and "H [um]" in data.THICKNESS_COLUMNS
     for key in data.METADATA_KEYS:
         assert f"``{key}``" in data.__doc__ or f"  {key} " in data.__doc__
+
+
+def test_beta_zero_is_refused_before_a_fit(tmp_path, monkeypatch, capsys):
+    """A β = 0 row used to load and fail later in the fit without the file; now the loader
+    names the file and row, and `softridge fit` exits 2 before any solve."""
+    import softridge.fit
+    from softridge.cli import main
+
+    monkeypatch.setattr(softridge.fit, "fit_beta", lambda *a, **k: pytest.fail("fitted despite bad data"))
+    path = write(tmp_path, HEAD + "# theta_s: 120 deg\nGH/gamma_s,beta\n1.0,0.3\n0.5,0\n", name="zero.csv")
+    assert main(["fit", str(path), "--resolution", "coarse"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"softridge: error: {path}: data row 2 (line 5), column 'beta': beta must be > 0")

@@ -1,4 +1,4 @@
-"""The incompressible Gent solid, eq. (10) of the paper (W_Gent): finite extensibility."""
+"""The incompressible Gent solid, eq. (36) of the paper (W_Gent): finite extensibility."""
 
 from __future__ import annotations
 
@@ -17,6 +17,10 @@ from .base import Material, static_field
 class Gent(Material):
     """Incompressible Gent solid: W = −(G I_m/2) ln(1 − I/I_m); the stress diverges as I → I_m.
 
+    The base (`softridge.materials.base`) adds the incompressibility multiplier
+    −p (det F − 1) of eq. (36); for I/I_m → 0 the law becomes Neo-Hookean, eq. (2)
+    (W_Neo_Hookean).
+
     Parameters
     ----------
     I_m : float
@@ -27,7 +31,8 @@ class Gent(Material):
     Raises
     ------
     ValueError
-        If I_m is not a finite number > 0.
+        From `checked` (at `as_material`, `Scene`), if I_m is not a finite real number
+        > 0, naming the law and the parameter.
 
     Example
     -------
@@ -42,8 +47,39 @@ class Gent(Material):
     ranges = MappingProxyType({"I_m": (0.0, math.inf)})
 
     def strain_energy(self, I: jax.Array) -> jax.Array:
+        """W/G = −(I_m/2) ln(1 − I/I_m).
+
+        Parameters
+        ----------
+        I : jax.Array
+            The invariant, I < I_m.
+
+        Returns
+        -------
+        jax.Array
+
+        Example
+        -------
+        >>> round(float(Gent(10.0).strain_energy(1.0)), 6)  # −5 ln 0.9
+        0.526803
+        """
         # log1p keeps W accurate for large I_m (W → ½ I, Neo-Hookean)
         return -0.5 * self.I_m * jnp.log1p(-I / self.I_m)
 
     def strain_bound(self, I: jax.Array) -> jax.Array:
+        """1 − I/I_m: positive while the invariant is below the extensibility limit.
+
+        Parameters
+        ----------
+        I : jax.Array
+
+        Returns
+        -------
+        jax.Array
+
+        Example
+        -------
+        >>> float(Gent(10.0).strain_bound(2.5))
+        0.75
+        """
         return 1.0 - I / self.I_m

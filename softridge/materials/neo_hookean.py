@@ -15,6 +15,9 @@ from .base import Material, static_field
 class NeoHookean(Material):
     """Incompressible Neo-Hookean solid: W = (G/2) I, I = tr(F·Fᵀ) − 2.
 
+    The base (`softridge.materials.base`) adds the incompressibility multiplier
+    −p (det F − 1) of eq. (2).
+
     Parameters
     ----------
     formulation : {"isochoric", "paper"}
@@ -30,4 +33,19 @@ class NeoHookean(Material):
     name = "neo-hookean"
 
     def strain_energy(self, I: jax.Array) -> jax.Array:
+        """W/G = ½ I.
+
+        Parameters
+        ----------
+        I : jax.Array
+
+        Returns
+        -------
+        jax.Array
+
+        Example
+        -------
+        >>> float(NeoHookean().strain_energy(2.0))
+        1.0
+        """
         return 0.5 * jnp.asarray(I)

@@ -14,6 +14,7 @@ run: $(BIN)/softridge
 	$(BIN)/softridge ridge --s 1 --theta 120 --out out/ridge
 
 test: $(BIN)/softridge
+	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -q
 
 bench: $(BIN)/softridge

@@ -11,6 +11,7 @@ import dataclasses
 import time
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 
 from . import linear
@@ -221,16 +222,18 @@ def beta(s, theta_s=None, n=None, material=None, I_m=None, *, model=None, soluti
         coarse_mesh = cache.get("coarse_mesh", solution.mesh, lambda: coarsen(solution.mesh))
         fields.append(solution.previous_displacement[: coarse_mesh.n_nodes])
         samplings.append(resample(ls, coarse_mesh, cache))
+    # every n in one evaluation: the exponential sum's per-node line sums do not depend on n
+    kernel = PowerLaw(jnp.asarray(ns, dtype=float))
+    bs, tips = (np.asarray(x) for x in beta_parts_on_meshes(tuple(fields), tuple(samplings), s, g, kernel)[:2])
+    coarse_beta = np.asarray(beta_from_displacement(solution.displacement, ls_coarse, s, g, kernel))
     values, errors, parts = [], [], []
-    for nv in ns:
-        kernel = PowerLaw(nv)
-        bs, tips = (np.asarray(x) for x in beta_parts_on_meshes(tuple(fields), tuple(samplings), s, g, kernel)[:2])
-        b, tip_error = float(bs[0]), float(tips[0])
+    for i, nv in enumerate(ns):
+        b = float(bs[0, i])
         if not np.isfinite(b):
             raise FloatingPointError(f"β is not finite for n = {nv}; the static solution may be unconverged")
-        part = {"tip": tip_error,
-                "sampling": abs(b - float(beta_from_displacement(solution.displacement, ls_coarse, s, g, kernel))),
-                "mesh": abs(b - float(bs[1])) if len(bs) > 1 else float("nan")}
+        part = {"tip": float(tips[0, i]),
+                "sampling": abs(b - float(coarse_beta[i])),
+                "mesh": abs(b - float(bs[1, i])) if len(bs) > 1 else float("nan")}
         values.append(b)
         errors.append(sum(part.values()))
         parts.append(freeze(part))

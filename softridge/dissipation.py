@@ -1,25 +1,33 @@
 """Dissipation of the translated static ridge: power density α, D𝒲/Dt, ε and β.
 
-The travelling-wave power density (eq. localwork_nondim) on a line of constant Y is
+The travelling-wave power density α of eq. (26) of the paper (alpha_def), written out in
+eq. (28) (localwork_nondim), is on a line of constant Y
 
     α(X) = −½ (γ_s/γ) s^{n−1}/Γ(1−n) · 𝒢_ij′(X) S^{ij}(X),
     S^{ij}(X) = ∫_X^∞ (X̃ − X)^{−n} 𝒢^{ij}′(X̃) dX̃,
 
 with 𝒢_ij = C_ij = (FᵀF)_ij and 𝒢^{ij} = (C⁻¹)^{ij} of the static solution, mirrored to
-X < 0 (C₁₁, C₂₂ even, C₁₂ odd). β (eq. beta_num) integrates α over the layer. With the
-conformation energy 𝒲 = ½ g_ij σ^{ij} (eqs. neoHookean, split) the same prefactor gives
-D𝒲/Dt = −½·pref·(𝒢_ij S^{ij})′ and ε = α − D𝒲/Dt = ½·pref·𝒢_ij S^{ij}′ (eq. epsilon_def).
+X < 0 (C₁₁, C₂₂ even, C₁₂ odd). β of eq. (29) (beta_num) integrates α over the layer.
+With the conformation energy 𝒲 = ½ g_ij σ^{ij} (eqs. (20) (neoHookean) and (21) (split))
+and pref = (γ_s/γ) s^{n−1}/Γ(1−n), so that α = −½·pref·𝒢_ij′ S^{ij}, the same
+prefactor gives D𝒲/Dt = −½·pref·(𝒢_ij S^{ij})′ and ε = α − D𝒲/Dt = ½·pref·𝒢_ij S^{ij}′
+(eqs. (14) (work_split) and (22) (epsilon_def)).
 
 Discretisation (one idea per step):
   * sampling: lines at depths d = 1 − Y spaced geometrically from a few tip elements to
     the bottom; on each, points geometric in |X| from d/8 to the wall, so that every
-    line resolves its own distance to the tip (ε ~ R^{−(1+n)}, eq. epsilonasymptotic);
-  * C and C⁻¹ are sampled from the P2 solution (F inside the element that holds the
-    point — an exact linear map of the nodal displacements, so β is differentiable in
-    them) and interpolated linearly in X between samples: 𝒢′ is constant per interval;
-  * the double integral over X̃ > X is then exact for the kernel (product integration):
-    each pair of intervals gets the closed-form weight of (X̃ − X)^{−n}; well-separated
-    pairs use a 2×2 Gauss rule instead, which avoids the cancellation of the closed form;
+    line resolves its own distance to the tip (ε ~ R^{−(1+n)}, eq. (34) (epsilonasymptotic));
+  * C and C⁻¹ are sampled from the P2 solution (the patch-recovered nodal F, `Recovery`,
+    interpolated inside the element that holds the point — a fixed linear map of the
+    nodal displacements, so β is differentiable in them) and interpolated linearly in X
+    between samples: 𝒢′ is constant per interval;
+  * the double integral over X̃ > X is then exact for the kernel up to ~1e-10
+    (`PowerLaw.line_integrals`): the pairs of the same and of adjacent intervals get the
+    closed-form weight of (X̃ − X)^{−n}, all others the kernel as a sum of exponentials
+    (`kernel.ExpSum`), each integrated exactly by a recursion along the line — O(points)
+    per line, and the per-node sums serve every n (an array n gives β for each in one
+    call). ``PowerLaw(n, method="exact")`` keeps the O(points²) product integration of
+    every pair (2×2 Gauss for well-separated pairs), the reference;
   * Y: Simpson in ln d, plus the part above the first line from its d^{−n} law.
 """
 
@@ -35,9 +43,9 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .checks import is_complex, is_finite_real
+from .checks import is_complex, is_concrete, is_finite_real
 from .element import TRI_POINTS, p2_values, physical_p2_gradients
-from .kernel import as_kernel
+from .kernel import PowerLaw, as_kernel, span_for
 from .locate import locate
 from .solution import RidgeSolution
 from .solver_cache import resolve_cache
@@ -45,7 +53,27 @@ from .solver_cache import resolve_cache
 
 @dataclasses.dataclass(frozen=True)
 class Sampling:
-    """Sample lines and points of the travelling-wave integral."""
+    """How densely the travelling-wave integral is sampled: lines in depth, points per line.
+
+    Parameters
+    ----------
+    lines_per_octave : int
+        Depth lines per factor 2 in depth d = 1 − Y; even (Simpson on every octave), ≥ 2.
+    points : int
+        Samples per half line (X ≥ 0), geometric in X, ≥ 8.
+    first_depth : float
+        The first line lies about this many final tip elements below the surface (> 0).
+
+    Raises
+    ------
+    ValueError
+        Naming the field that is not an integer, odd, too small or not positive.
+
+    Example
+    -------
+    >>> Sampling(8, 240).first_depth
+    4.0
+    """
 
     lines_per_octave: int = 4  # depth lines per factor 2 in depth (even: Simpson on every octave)
     points: int = 160  # samples per half line
@@ -66,9 +94,8 @@ class Sampling:
             raise ValueError(f"first_depth must be > 0, got {self.first_depth}")
 
 
-# Measured at (82.8°, s = 100, default mesh) against (12, 480): (4, 160) was off by 5e-3,
-# (6, 240) by 1.4e-3, (8, 240) by < 1e-4 — the lines (Simpson in ln depth, across element
-# rows where the recovered metric has kinks) converge slowly for thin layers.
+# (8, 240) converges the Simpson rule in ln depth across element rows where the
+# recovered metric has kinks: the lines converge slowly for thin layers and sharp ridges.
 SAMPLINGS = MappingProxyType({
     "coarse": Sampling(2, 100),
     "default": Sampling(8, 240),
@@ -78,17 +105,30 @@ TIP_STARTS = 4  # β with the tip law from the first line, and from 1, 2, 3 octa
 
 
 def sampling_for(resolution, sampling=None) -> Sampling:
-    """The sampling asked for, else the preset named like the mesh resolution (a custom
-    `Resolution` or name: "default").
+    """The sampling asked for, else the preset named like the mesh resolution.
+
+    A custom `Resolution` or a name without a sampling preset gets "default".
 
     Parameters
     ----------
     resolution : str or Resolution
+        The mesh resolution (its ``name`` is used).
     sampling : Sampling or str, optional
+        An explicit sampling or preset name, which wins.
 
     Returns
     -------
     Sampling
+
+    Raises
+    ------
+    ValueError
+        When ``sampling`` names no preset.
+
+    Example
+    -------
+    >>> sampling_for("fine")
+    Sampling(lines_per_octave=12, points=360, first_depth=4.0)
     """
     if sampling is not None:
         return get_sampling(sampling)
@@ -97,6 +137,26 @@ def sampling_for(resolution, sampling=None) -> Sampling:
 
 
 def get_sampling(sampling) -> Sampling:
+    """A `Sampling`, or the preset of that name in :data:`SAMPLINGS`.
+
+    Parameters
+    ----------
+    sampling : Sampling or str
+
+    Returns
+    -------
+    Sampling
+
+    Raises
+    ------
+    ValueError
+        For a name that is not a preset.
+
+    Example
+    -------
+    >>> get_sampling("coarse").points
+    100
+    """
     if isinstance(sampling, Sampling):
         return sampling
     if not (isinstance(sampling, str) and sampling in SAMPLINGS):
@@ -129,7 +189,31 @@ def _validate_depths(depths) -> np.ndarray:
                    meta_fields=[])
 @dataclasses.dataclass(frozen=True, eq=False)
 class LineSampling:
-    """Where the metric is sampled, and the linear map from nodal u to F there."""
+    """Where the metric is sampled, and the linear map from nodal u to F there.
+
+    Built by `line_sampling` (or `resample`); a pytree, so the β functions can be jitted
+    over it.
+
+    Parameters
+    ----------
+    depths : ndarray (L,)
+        d = 1 − Y of each line, units of H.
+    y_weights : ndarray (TIP_STARTS, L)
+        Simpson weights in ln d from line k·m to the bottom, k = 0 … 3 (NaN for
+        user-given depths).
+    X : ndarray (L, P)
+        Sample abscissae X ≥ 0, increasing, P = points + 1 (the first at X = 0).
+    nodes : ndarray (L·P, 6)
+        P2 nodes of the element holding each sample.
+    values : ndarray (L·P, 6)
+        Shape functions at each sample (they interpolate the recovered F).
+    recovery : Recovery
+        The mesh's patch recovery of F.
+    first_depth : float
+        The first line's depth.
+    tip_lines : ndarray (TIP_STARTS,)
+        Index of the first line of each Y rule.
+    """
 
     depths: np.ndarray  # (L,) d = 1 − Y of each line
     y_weights: np.ndarray  # (TIP_STARTS, L) Simpson in ln d from line k·m to the bottom, k = 0 … 3
@@ -153,8 +237,21 @@ class Recovery:
     mid-edge node the mean of its two end vertices' fits. The result reproduces F of any
     quadratic displacement exactly and is a fixed linear map of the nodal displacements:
     F(node) = I + Σ_k u[source_k] ⊗ weights_k over the entries k with target_k = node.
-    Measured against area-weighted nodal averaging (the earlier scheme): at (120°, s = 1)
-    β on the default mesh moved from 1.0–2.5e-3 to 3–6e-4 of the converged value.
+    It replaces area-weighted nodal averaging, whose β converged more slowly with the
+    mesh.
+
+    Built by `recovery`, once per mesh.
+
+    Parameters
+    ----------
+    source : ndarray (K,)
+        Node whose displacement contributes.
+    target : ndarray (K,)
+        Node whose F receives it.
+    weights : ndarray (K, 2)
+        ∂F_target/∂u_source: F_ij += u_i[source] · weights_j.
+    n_nodes : int
+        Number of mesh nodes (static).
     """
 
     source: np.ndarray  # (K,) node whose displacement contributes
@@ -163,6 +260,18 @@ class Recovery:
     n_nodes: int
 
     def nodal_F(self, u):
+        """The recovered deformation gradient at every P2 node.
+
+        Parameters
+        ----------
+        u : jax.Array (n_nodes, 2)
+            Nodal displacements, units of H.
+
+        Returns
+        -------
+        jax.Array (n_nodes, 2, 2)
+            F = I + ∇u; exact for a quadratic displacement.
+        """
         contribution = u[self.source][:, :, None] * self.weights[:, None, :]
         return jnp.eye(2) + jax.ops.segment_sum(contribution, self.target, num_segments=self.n_nodes)
 
@@ -174,7 +283,27 @@ def _patch_basis(z: np.ndarray, degree: int) -> np.ndarray:
 
 
 def recovery(mesh, cache=None) -> Recovery:
-    """The patch recovery of ``mesh``, built once per mesh and kept in ``cache``."""
+    """The patch recovery of ``mesh``, built once per mesh and kept in ``cache``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    cache : SolverCache, optional
+        Default: `default_cache()`.
+
+    Returns
+    -------
+    Recovery
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from softridge.mesh import graded_mesh
+    >>> mesh = graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0]))
+    >>> F = recovery(mesh).nodal_F(np.zeros((mesh.n_nodes, 2)))  # at rest: F = I
+    >>> bool(np.allclose(F, np.eye(2)))
+    True
+    """
     return resolve_cache(cache).get("recovery", mesh, lambda: _build_recovery(mesh))
 
 
@@ -221,6 +350,12 @@ def _build_recovery(mesh) -> Recovery:
 def line_sampling(solution, sampling="default", depths=None, cache=None) -> LineSampling:
     """Sample lines for ``solution`` (a RidgeSolution, or the Mesh its fields live on).
 
+    Without ``depths`` the lines lie at d = d₀·2^{k/m}, m = ``lines_per_octave``, from
+    d₀ = 2^{−octaves} down to the bottom d = 1: d₀ is the power of 2 at or just above
+    ``first_depth`` final tip elements or 0.05 H, whichever is smaller, with at least
+    TIP_STARTS + 1 octaves below it. On each line the points are X = 0 and ``points`` values geometric from
+    d/8 to the wall W.
+
     Parameters
     ----------
     solution : RidgeSolution or Mesh
@@ -228,13 +363,26 @@ def line_sampling(solution, sampling="default", depths=None, cache=None) -> Line
         A `Sampling` or the name of a preset in :data:`SAMPLINGS`.
     depths : array, optional
         Line depths d = 1 − Y overriding the preset's (then the Y weights are NaN: only
-        fields, not β, should be taken).
+        fields, not β, should be taken). Not validated here (`dissipation_fields` does).
     cache : SolverCache, optional
         Where the mesh's point locator and patch recovery are kept.
 
     Returns
     -------
     LineSampling
+
+    Raises
+    ------
+    ValueError
+        For a sampling name that is not a preset.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from softridge.mesh import graded_mesh
+    >>> ls = line_sampling(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])), "coarse")
+    >>> ls.depths.shape, ls.X.shape, float(ls.depths[-1])
+    ((11,), (11, 101), 1.0)
     """
     smp = get_sampling(sampling)
     mesh = getattr(solution, "mesh", solution)
@@ -277,9 +425,37 @@ def _sample_elements(mesh, depths, X, cache=None):
 
 
 def resample(ls: LineSampling, mesh, cache=None) -> LineSampling:
-    """The same lines and points on another mesh of the same domain (e.g. the previous
-    refinement level): β of two meshes' fields on one quadrature isolates their
-    discretisation difference from the sampling error."""
+    """The same lines and points on another mesh of the same domain.
+
+    E.g. the previous refinement level: β of two meshes' fields on one quadrature
+    isolates their discretisation difference from the sampling error.
+
+    Parameters
+    ----------
+    ls : LineSampling
+    mesh : Mesh
+        Of the same width W.
+    cache : SolverCache, optional
+
+    Returns
+    -------
+    LineSampling
+        With the element data and recovery of ``mesh``.
+
+    Raises
+    ------
+    ValueError
+        When the mesh's width differs from the lines' extent.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from softridge.mesh import graded_mesh, refine
+    >>> mesh = graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0]))
+    >>> ls = line_sampling(refine(mesh), "coarse")
+    >>> resample(ls, mesh).X is ls.X
+    True
+    """
     if not math.isclose(mesh.width, float(ls.X[0, -1]), rel_tol=1e-12):
         raise ValueError(f"resample needs a mesh of the same width ({ls.X[0, -1]:g}), got {mesh.width:g}")
     nodes, values = _sample_elements(mesh, ls.depths, ls.X, cache)
@@ -287,7 +463,31 @@ def resample(ls: LineSampling, mesh, cache=None) -> LineSampling:
 
 
 def metric_on_lines(u, ls: LineSampling):
-    """C = FᵀF and C⁻¹ on the full lines X ∈ [−W, W]: (X_full, C, Cinv), C: (L, 2P−1, 2, 2)."""
+    """The metric C = FᵀF and its inverse C⁻¹ on the full lines X ∈ [−W, W].
+
+    C_ij = 𝒢_ij and (C⁻¹)^{ij} = 𝒢^{ij} of the reference coordinates, from the
+    recovered F; mirrored to X < 0 (C₁₁, C₂₂ even, C₁₂ odd). Differentiable in u.
+
+    Parameters
+    ----------
+    u : array (n_nodes, 2)
+        Nodal displacements, units of H.
+    ls : LineSampling
+
+    Returns
+    -------
+    X : jax.Array (L, 2P − 1)
+    C, Cinv : jax.Array (L, 2P − 1, 2, 2)
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from softridge.mesh import graded_mesh
+    >>> mesh = graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0]))
+    >>> X, C, Cinv = metric_on_lines(np.zeros((mesh.n_nodes, 2)), line_sampling(mesh, "coarse"))
+    >>> X.shape, bool(np.allclose(C, np.eye(2)))
+    ((11, 201), True)
+    """
     u = jnp.asarray(u)
     F = jnp.einsum("pa,paij->pij", ls.values, ls.recovery.nodal_F(u)[ls.nodes])
     C = jnp.einsum("pki,pkj->pij", F, F).reshape(ls.X.shape + (2, 2))
@@ -315,24 +515,34 @@ def _components(C):
 _CONTRACT = jnp.array([1.0, 1.0, 2.0])
 
 
-def _line_integrals(x, C, Cinv, kernel):
-    """∫ dX ∫_{X̃>X} dX̃ 𝒢_ij′(X) 𝒢^{ij}′(X̃) k(X̃ − X) on one line, for each of k
-    fields (C: (k, P, 2, 2)); the pair weights, the costly part, are formed once."""
-    dC = jnp.diff(_components(C), axis=1) * _CONTRACT
-    dB = jnp.diff(_components(Cinv), axis=1)
-    return jnp.einsum("fmc,mk,fkc->f", dC, kernel.pair_weights(x), dB)
+def _line_integrals(X, C, Cinv, kernel, span):
+    """∫ dX ∫_{X̃>X} dX̃ 𝒢_ij′(X) 𝒢^{ij}′(X̃) k(X̃ − X) on every line, for each of k fields.
+
+    X (L, P), C and Cinv (k, L, P, 2, 2); returns (k, L) + the shape of n. What does not
+    depend on the field (pair weights, exponential nodes) is formed once."""
+    c = jnp.moveaxis(jnp.diff(_components(C), axis=2) * _CONTRACT, 0, 1)  # (L, k, P − 1, 3)
+    b = jnp.moveaxis(jnp.diff(_components(Cinv), axis=2), 0, 1)
+    return jnp.moveaxis(kernel.line_integrals(X, c, b, span), 0, 1)
 
 
-def _beta_from_metric(X, C, Cinv, depths, y_weights, tip_lines, s, gamma_ratio, kernel):
-    """β of k fields at once: X (L, P), C and Cinv (k, L, P, 2, 2)."""
-    lines = jax.lax.map(lambda args: _line_integrals(*args, kernel),
-                        (X, jnp.moveaxis(C, 0, 1), jnp.moveaxis(Cinv, 0, 1))).T  # (k, L)
+def _beta_from_metric(X, C, Cinv, depths, y_weights, tip_lines, s, gamma_ratio, kernel, span):
+    """β of k fields at once: X (L, P), C and Cinv (k, L, P, 2, 2); outputs (k, …) + n.shape."""
+    lines = _line_integrals(X, C, Cinv, kernel, span)  # (k, L) + n.shape
     # Above the first line of each rule the line integral follows the kernel's tip law
-    # (eq. 22, epsilonasymptotic, integrated along a line); B[:, i] starts i octaves deep.
-    top = kernel.above(lines[:, tip_lines], depths[tip_lines])
-    B = kernel.prefactor(s, gamma_ratio) * (lines @ y_weights.T + top)
+    # (eq. (34), integrated along a line); B[:, i] starts i octaves deep.
+    d = depths[tip_lines].reshape((-1,) + (1,) * (lines.ndim - 2))
+    top = kernel.above(lines[:, tip_lines], d)
+    B = kernel.prefactor(s, gamma_ratio) * (jnp.einsum("kl...,tl->kt...", lines, y_weights) + top)
     beta, tip_error = jax.vmap(_tip_extrapolation)(B)
     return beta, tip_error, B, lines
+
+
+def _span(ls: LineSampling) -> float:
+    """The static span of the exponential sum that covers the full (mirrored) lines of ls."""
+    if not is_concrete(ls.X):
+        return span_for(ls.X)  # kernel.SPAN
+    X = np.asarray(ls.X, float)
+    return span_for(np.concatenate([-X[:, :0:-1], X], axis=1))
 
 
 def _tip_extrapolation(B):
@@ -341,7 +551,7 @@ def _tip_extrapolation(B):
     Replacing the field above d₀ by the pure tip law leaves an error that decays like a
     power of d₀ (the tip field approaches the fold map slowly); B[i] uses d₀·2^i. With
     Δ_i = B[i] − B[i+1] and r = Δ₁/Δ₀ = 2^p, the limit is B[0] + Δ₀/(r − 1) (Richardson
-    with the measured rate). Its uncertainty is the change of that limit when it is
+    with the observed rate). Its uncertainty is the change of that limit when it is
     formed one octave deeper. When the differences are not geometric (r outside
     [1.2, 4], e.g. at round-off level) B[0] is kept and |Δ₀| is the uncertainty.
     """
@@ -358,42 +568,151 @@ def _tip_extrapolation(B):
 
 
 def beta_from_displacement(u, ls: LineSampling, s, gamma_ratio, kernel):
-    """β of eq. (21) (beta_num) for nodal displacements u (JAX-differentiable in u, s,
-    γ/γ_s and the kernel's parameters). ``kernel``: a `PowerLaw` or the exponent n."""
+    """β of eq. (29) for nodal displacements u, with the tip extrapolation.
+
+    JAX-differentiable in u, s, γ/γ_s and the kernel's parameters.
+
+    Parameters
+    ----------
+    u : array (n_nodes, 2)
+        Nodal displacements of a static solution, units of H.
+    ls : LineSampling
+        Of the preset lines (user-given depths have no Y weights: β is NaN).
+    s : float
+        γ_s/(GH).
+    gamma_ratio : float
+        γ/γ_s.
+    kernel : PowerLaw or float
+        The kernel or the Chasset–Thirion exponent n; ``PowerLaw(n, method="exact")`` for
+        the O(points²) reference quadrature. An array n gives β for each n at the cost of
+        little more than one.
+
+    Returns
+    -------
+    jax.Array
+        β, a scalar (the shape of n for an array n).
+
+    Example
+    -------
+    >>> ls = line_sampling(sol, "default")                                      # doctest: +SKIP
+    >>> beta_from_displacement(sol.displacement, ls, sol.s, sol.scene.gamma_ratio, 0.25)  # doctest: +SKIP
+    """
     return beta_parts(u, ls, s, gamma_ratio, kernel)[0]
 
 
 def beta_parts(u, ls: LineSampling, s, gamma_ratio, kernel):
-    """(β, uncertainty of its tip extrapolation, β with the tip law from 0…3 octaves
-    below the first line, the line integrals) of one displacement field."""
+    """β and its ingredients for one displacement field.
+
+    Parameters
+    ----------
+    u, ls, s, gamma_ratio, kernel
+        As for `beta_from_displacement`.
+
+    Returns
+    -------
+    beta : jax.Array
+        β after the tip extrapolation.
+    tip_error : jax.Array
+        The uncertainty of that extrapolation.
+    B : jax.Array (TIP_STARTS,)
+        β with the tip law from 0 … 3 octaves below the first line.
+    lines : jax.Array (L,)
+        The line integrals (without the prefactor).
+
+    Example
+    -------
+    >>> parts = beta_parts(sol.displacement, ls, sol.s, sol.scene.gamma_ratio, 0.25)  # doctest: +SKIP
+    """
     return tuple(x[0] for x in beta_parts_of_fields(jnp.asarray(u)[None], ls, s, gamma_ratio, kernel))
 
 
-@jax.jit
 def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel):
-    """`beta_parts` of several displacement fields, each with the LineSampling of the same
-    lines on its own mesh (`resample`): one set of pair weights serves all of them."""
+    """`beta_parts` of several displacement fields, each on its own mesh, on the same lines.
+
+    Each field comes with the LineSampling of the same lines on its mesh (`resample`):
+    what does not depend on the field (the exponential nodes, or the pair weights of
+    ``method="exact"``) is formed once. Jitted (once per shape and `kernel.span_for`
+    decade of the lines).
+
+    Parameters
+    ----------
+    fields : tuple of array (n_nodes_k, 2)
+        Displacements, one per mesh.
+    samplings : tuple of LineSampling
+        The same lines on each field's mesh; the first one's depths and Y weights are
+        used.
+    s, gamma_ratio, kernel
+        As for `beta_from_displacement`; a kernel with an array n gives every output a
+        trailing axis over n (``PowerLaw(jnp.asarray(ns))``).
+
+    Returns
+    -------
+    tuple
+        The four outputs of `beta_parts`, each with a leading axis over the fields.
+    """
+    return _beta_parts_on_meshes(tuple(fields), tuple(samplings), s, gamma_ratio, kernel, span=_span(samplings[0]))
+
+
+@functools.partial(jax.jit, static_argnames=("span",))
+def _beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel, span):
     metrics = [metric_on_lines(u, ls) for u, ls in zip(fields, samplings, strict=True)]
     C = jnp.stack([m[1] for m in metrics])
     Cinv = jnp.stack([m[2] for m in metrics])
     first = samplings[0]
     return _beta_from_metric(metrics[0][0], C, Cinv, jnp.asarray(first.depths), jnp.asarray(first.y_weights),
-                             jnp.asarray(first.tip_lines), s, gamma_ratio, as_kernel(kernel))
+                             jnp.asarray(first.tip_lines), s, gamma_ratio, as_kernel(kernel), span)
 
 
-@jax.jit
 def beta_parts_of_fields(us, ls: LineSampling, s, gamma_ratio, kernel):
-    """`beta_parts` of k displacement fields us (k, n_nodes, 2) on the same sampling:
-    the pair weights of each line are shared (a solution and its coarser-level field
-    for the mesh error cost little more than one) — jitted once per mesh size and k."""
+    """`beta_parts` of k displacement fields on the same mesh and sampling.
+
+    What does not depend on the field is shared (a solution and its coarser-level field
+    for the mesh error cost little more than one); jitted once per mesh size, k and
+    `kernel.span_for` decade of the lines.
+
+    Parameters
+    ----------
+    us : array (k, n_nodes, 2)
+        Displacements on the mesh of ``ls``.
+    ls : LineSampling
+    s, gamma_ratio, kernel
+        As for `beta_from_displacement`.
+
+    Returns
+    -------
+    tuple
+        The four outputs of `beta_parts`, each with a leading axis of length k (and a
+        trailing one over n for an array n).
+    """
+    return _beta_parts_of_fields(us, ls, s, gamma_ratio, kernel, span=_span(ls))
+
+
+@functools.partial(jax.jit, static_argnames=("span",))
+def _beta_parts_of_fields(us, ls, s, gamma_ratio, kernel, span):
     X, C, Cinv = jax.vmap(metric_on_lines, in_axes=(0, None))(us, ls)
     return _beta_from_metric(X[0], C, Cinv, jnp.asarray(ls.depths), jnp.asarray(ls.y_weights),
-                             jnp.asarray(ls.tip_lines), s, gamma_ratio, as_kernel(kernel))
+                             jnp.asarray(ls.tip_lines), s, gamma_ratio, as_kernel(kernel), span)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class DissipationFields:
-    """α, D𝒲/Dt and ε (units of α, eq. alpha_def) at sample points (X, Y) of lines."""
+    """α, D𝒲/Dt and ε at sample points (X, Y) of lines, all in the units of α (eq. (26)).
+
+    Parameters
+    ----------
+    X : ndarray (L, P)
+        Reference abscissae of the full lines, units of H.
+    Y : ndarray (L,)
+        Reference height of each line, units of H.
+    power_density : ndarray (L, P)
+        α, eq. (28).
+    stored_energy_rate : ndarray (L, P)
+        D𝒲/Dt, eq. (21).
+    dissipation_density : ndarray (L, P)
+        ε = α − D𝒲/Dt, eq. (22); ≥ 0 up to discretisation error.
+    n : float
+        The Chasset–Thirion exponent.
+    """
 
     X: np.ndarray  # (L, P) reference abscissae, full lines
     Y: np.ndarray  # (L,)
@@ -419,7 +738,7 @@ def _fields_on_line(x, C, Cinv, kernel):
 
 
 def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="default", cache=None) -> DissipationFields:
-    """α, D𝒲/Dt and ε (eqs. 19, 12, 14) on sample lines of a static solution.
+    """α, D𝒲/Dt and ε (eqs. (28), (21), (22)) on sample lines of a static solution.
 
     Parameters
     ----------
@@ -427,7 +746,8 @@ def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="defaul
     n : float or PowerLaw
         Chasset–Thirion exponent in [0, 1) (n = 0: the elastic power density).
     depths : array, optional
-        Line depths d = 1 − Y in units of H (default: the β sampling lines).
+        Line depths d = 1 − Y in units of H, in [1e-12, 1] (default: the β sampling
+        lines).
     sampling : Sampling or str
         The sampling preset (points per line).
     cache : SolverCache, optional
@@ -435,12 +755,15 @@ def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="defaul
     Returns
     -------
     DissipationFields
-        In the units of α (eq. 19, alpha_def).
+        In the units of α (eq. (26)).
 
     Raises
     ------
-    TypeError, ValueError
-        For a non-solution, n out of range or depths outside (0, 1].
+    TypeError
+        For a non-solution.
+    ValueError
+        For n out of range, depths that are not a non-empty 1-D array of real numbers
+        in DEPTH_RANGE = [1e-12, 1], or a sampling name that is not a preset.
 
     Example
     -------
@@ -450,6 +773,8 @@ def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="defaul
     if not isinstance(solution, RidgeSolution):
         raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
     kernel = as_kernel(n, allow_zero=True)
+    if not isinstance(kernel, PowerLaw) or np.ndim(kernel.n) != 0:
+        raise ValueError(f"n must be one Chasset–Thirion exponent in [0, 1) (the fields of one kernel), got {n!r}")
     if depths is not None:
         depths = _validate_depths(depths)
     ls = line_sampling(solution, sampling, depths, cache)

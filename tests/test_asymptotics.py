@@ -129,14 +129,15 @@ def test_quadrature_matches_closed_form(theta, n):
         paper = _paper_formula(R, Phi, theta, n)
         assert dim == pytest.approx(paper, rel=1e-12)
         worst = max(worst, abs(num / dim - 1.0), abs(_to_library_units(num, theta, n) / lib - 1.0))
-    assert worst < 1e-6, worst
+    assert worst < 1e-13, worst  # measured: ≤ 1.9e-14
 
 
 @pytest.mark.parametrize("theta,n", [(120.0, 0.25), (82.8, 0.5)])
 def test_power_minus_stored_energy_rate(theta, n):
     for R, Phi in [(1e-2, -2.0), (1e-3, -0.5)]:
         ref = float(asy.epsilon_asymptotic_dimensional(R, Phi, theta, n, G, LAM, U))
-        assert _eps_split(R, Phi, theta, n) == pytest.approx(ref, rel=1e-6)
+        # measured: ≤ 7.3e-9 (the five-point stencil's error, ~1e-8)
+        assert _eps_split(R, Phi, theta, n) == pytest.approx(ref, rel=3e-8)
 
 
 def test_fold_map_gradient_and_metric():
@@ -190,7 +191,7 @@ def test_grad_in_n_matches_finite_differences():
         f = lambda m, theta=theta: asy.epsilon_asymptotic(3e-3, -1.7, theta, m, S)  # noqa: E731
         h = 1e-5
         fd = (f(n + h) - f(n - h)) / (2 * h)
-        assert float(jax.grad(f)(n)) == pytest.approx(float(fd), rel=1e-8)
+        assert float(jax.grad(f)(n)) == pytest.approx(float(fd), rel=5e-9)  # measured: ≤ 9.4e-10
 
 
 def test_travelling_wave_epsilon_reproduces_the_fold_map_law():
@@ -211,7 +212,7 @@ def test_travelling_wave_epsilon_reproduces_the_fold_map_law():
         R, Phi = asymptotics.reference_polar(Xf, -d * np.ones_like(Xf))
         k = int(np.argmin(np.abs(np.asarray(Phi) + 2.0)))
         ref = float(asymptotics.epsilon_asymptotic(R[k], Phi[k], theta, n, s))
-        assert eps[k] == pytest.approx(ref, rel=0.01)
+        assert eps[k] == pytest.approx(ref, rel=3e-3)  # measured: 6.0e-4, 7.1e-4
 
 
 def test_tip_extrapolation_recovers_a_power_law_limit():
@@ -232,13 +233,15 @@ def test_tip_extrapolation_recovers_a_power_law_limit():
 def test_compare_tip_on_a_solved_ridge(solve):
     """Numerical ε near the tip follows eq. (epsilonasymptotic) over R = 1e-3 … 1e-2 γ_s/G:
     the ratio is O(1) and approaches 1 towards the tip (the ridge nears the fold map), the
-    radial exponent is −(1 + n) (default mesh: loose bounds; the note has the deep-tip numbers)."""
+    radial exponent is −(1 + n) (default mesh; the note has the deep-tip numbers)."""
     sol = solve(1.0, 120.0, resolution="default")
     c = tip.compare_tip(sol, 0.25)
-    assert np.all((c.ratio > 0.7) & (c.ratio < 1.05))
+    # measured: ratio 0.76 … 0.91, nearest three 0.095 above the farthest three, exponent −1.311 (−1.25)
+    assert np.all((c.ratio > 0.7) & (c.ratio < 0.95))
     assert c.ratio[:3].mean() > c.ratio[-3:].mean() + 0.05  # closer to the law nearer the tip
     assert abs(c.exponent - c.expected_exponent) < 0.1
-    with pytest.raises(ValueError, match="Phi"):
+    with pytest.raises(ValueError, match=r"^Phi must lie in \(-3\.14159, 0\); got 0\.5$"):
         tip.compare_tip(sol, 0.25, Phi=0.5)
-    with pytest.raises(ValueError, match="R must lie"):
+    with pytest.raises(ValueError, match=r"^R must lie in \[4 tip elements, 0\.5 H\] = \[4\.00e-04, 0\.5\], "
+                                         r"got 1\.00e-07 … 1\.00e-07$"):
         tip.compare_tip(sol, 0.25, R=[1e-7])

@@ -38,7 +38,7 @@ def test_restart_from_an_intermediate_equilibrium(scene):
     assert min(rec.loads) > 0.5 and rec.loads[-1] == pytest.approx(1.0)
     assert len(rec.states) == len(rec.loads)
     np.testing.assert_allclose(rec.states[-1], z)
-    assert np.abs(z - z_full).max() < 1e-8 * (1.0 + np.abs(z_full).max())
+    assert np.abs(z - z_full).max() < 5e-13 * (1.0 + np.abs(z_full).max())  # measured: 1.1e-13
 
 
 def test_tangent_from_a_stale_factorisation_is_the_load_derivative(scene):
@@ -71,7 +71,7 @@ def test_gent_near_its_limit_reenters_the_load_path(solve):
     old = solve(1e3, 120.0, material=Gent(3.0, formulation="paper"))
     assert len(old.timings["level_restarts"]) == 0
     assert abs(iso.ridge_height - old.ridge_height) <= iso.error_estimate + old.error_estimate
-    assert iso.tip_angle == pytest.approx(120.0, abs=0.5)
+    assert iso.tip_angle == pytest.approx(120.0, abs=2.5e-3)  # measured: 4.9e-4
 
 
 def test_states_move_exactly_across_several_levels(scene):

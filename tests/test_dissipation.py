@@ -11,15 +11,15 @@ from softridge.dissipation import beta_from_displacement, line_sampling
 
 
 def test_elastic_power_density_integrates_to_zero(solve):
-    """n = 0 (Fig. dissipation a): stored and released power cancel, |∫α| ≤ 1e-3 ∫|α|."""
+    """n = 0 (Fig. dissipation a): stored and released power cancel, |∫α| ≤ 5e-5 ∫|α|."""
     sol = solve(1.0, 120.0, resolution="coarse")
     ls = line_sampling(sol, "coarse")
     total = float(beta_from_displacement(sol.displacement, ls, sol.s, 1.0, 0.0))
     f = dissipation_fields(sol, 0.0, sampling="coarse")
     rows = zip(ls.y_weights[0], f.power_density, f.X, strict=True)
     absolute = sum(w * np.trapezoid(np.abs(a), x) for w, a, x in rows)
-    assert absolute > 0.01
-    assert abs(total) <= 1e-3 * absolute
+    assert absolute > 0.01  # measured: 0.126
+    assert abs(total) <= 5e-5 * absolute  # measured: 1.5e-5
 
 
 @pytest.mark.parametrize("s", [0.01, 1.0, 100.0])
@@ -28,16 +28,18 @@ def test_linear_limit(solve, s):
     sol = solve(s, 179.4, resolution="default")
     res = beta(s, 179.4, [0.1, 0.25, 0.5, 0.75], solution=sol, sampling="coarse")
     ratio = np.array(res.beta) / np.array(res.beta_linear)
+    # measured max |β/β̂ − 1|: 2.9e-3 (s = 0.01), 8.8e-3 (s = 1, n = 0.1), 4.3e-3 (s = 100)
     assert np.all(np.abs(ratio - 1.0) < 0.01), ratio
 
 
 def test_extreme_exponents_stay_accurate(solve):
     """n → 0 (β → 0 linearly) and n → 1 (Γ(1 − n) and β̂_∞ ∝ 1/(1 − n) blow up): at 179.4° the
-    linear theory holds, and β meets it within its own error estimate (and within 1%)."""
+    linear theory holds, and β meets it within its own error estimate (and within 0.5 %)."""
     sol = solve(1.0, 179.4, resolution="default")
     res = beta(1.0, 179.4, [0.01, 0.99], solution=sol)
     for b, bl, err in zip(res.beta, res.beta_linear, res.error_estimate, strict=True):
-        assert abs(b - bl) < err and abs(b / bl - 1.0) < 0.01, (b, bl, err)
+        # measured: |β − β̂| = 0.79 err, β/β̂ − 1 = −1.3e-3 (n = 0.01); 0.43 err, −2.2e-3 (n = 0.99)
+        assert abs(b - bl) < err and abs(b / bl - 1.0) < 5e-3, (b, bl, err)
 
 
 def test_large_deformation_exceeds_linear_at_120(solve):
@@ -45,8 +47,8 @@ def test_large_deformation_exceeds_linear_at_120(solve):
     and the error estimate is small against that difference."""
     sol = solve(1.0, 120.0, resolution="default")
     res = beta(1.0, 120.0, 0.25, solution=sol)
-    assert res.beta[0] > 1.03 * res.beta_linear[0]
-    assert res.error_estimate[0] < 0.3 * (res.beta[0] - res.beta_linear[0])
+    assert res.beta[0] > 1.06 * res.beta_linear[0]  # measured: 1.088
+    assert res.error_estimate[0] < 0.03 * (res.beta[0] - res.beta_linear[0])  # measured: 0.010
 
 
 def test_beta_differentiable_in_n(solve):
@@ -60,19 +62,26 @@ def test_beta_differentiable_in_n(solve):
 
     g = float(jax.grad(f)(0.4))
     fd = (float(f(0.4 + 1e-5)) - float(f(0.4 - 1e-5))) / 2e-5
-    assert g == pytest.approx(fd, rel=1e-6)
+    assert g == pytest.approx(fd, rel=2e-9)  # measured: 4.2e-10
 
 
-@pytest.mark.parametrize("n", [0.0, 1.0, -0.2, float("nan"), "x"])
-def test_bad_n(solve, n):
+@pytest.mark.parametrize("n, match", [
+    (0.0, r"^n must lie in the open interval \(0, 1\), got 0\.0$"),
+    (1.0, r"^n must lie in the open interval \(0, 1\), got 1\.0$"),
+    (-0.2, r"^n must lie in the open interval \(0, 1\), got -0\.2$"),
+    (float("nan"), r"^n \(Chasset–Thirion exponent\) must be finite, got nan$"),
+    ("x", r"^n \(Chasset–Thirion exponent\) must be a real number, got 'x'$"),
+])
+def test_bad_n(solve, n, match):
     sol = solve(1.0, 120.0, resolution="coarse")
-    with pytest.raises(ValueError, match="n"):
+    with pytest.raises(ValueError, match=match):
         beta(1.0, 120.0, n, solution=sol)
 
 
 def test_solution_mismatch(solve):
     sol = solve(1.0, 120.0, resolution="coarse")
-    with pytest.raises(ValueError, match="solution is for"):
+    with pytest.raises(ValueError, match=r"^solution is for \{'s': 1\.0, 'theta_s': 120\.0, .*\}, "
+                                         r"not for \{'s': 2\.0, 'theta_s': 120\.0, "):
         beta(2.0, 120.0, 0.25, solution=sol)
 
 
@@ -119,14 +128,15 @@ def test_patch_recovery_is_exact_for_quadratics_and_second_order():
     u = np.stack([0.3 * X**2 + 0.1 * X * Y - 0.2 * Y, 0.2 * Y**2 - 0.1 * X * Y + 0.4 * X], 1)
     F = np.stack([np.stack([1 + 0.6 * X + 0.1 * Y, 0.1 * X - 0.2], -1),
                   np.stack([-0.1 * Y + 0.4, 1 + 0.4 * Y - 0.1 * X], -1)], -2)
-    assert np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(u))) - F).max() < 1e-11
+    assert np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(u))) - F).max() < 3e-14  # measured: 7.0e-15
     h, err = [], []
     for _ in range(4):
         m = refine(m)
         u, F = _smooth_field(*m.nodes.T)
         h.append(m.element_sizes().max())
         err.append(np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(u))) - F).max())
-    assert np.polyfit(np.log(h), np.log(err), 1)[0] > 1.9
+    # measured: 2.010 (pairwise 2.07, 1.97, 2.00)
+    assert np.polyfit(np.log(h), np.log(err), 1)[0] == pytest.approx(2.0, abs=0.05)
 
 
 def test_mesh_error_part_compares_the_previous_level_on_its_own_mesh(solve):
@@ -136,5 +146,5 @@ def test_mesh_error_part_compares_the_previous_level_on_its_own_mesh(solve):
     b_c = beta(1.0, 120.0, 0.5, solution=coarse, sampling="coarse")
     b_d = beta(1.0, 120.0, 0.5, solution=default, sampling="coarse")
     change = abs(b_d.beta[0] - b_c.beta[0])  # one refinement more (same tip element size)
-    assert 0.0 < b_d.error_parts[0]["mesh"] < change  # the finer level changes less
+    assert 0.0 < b_d.error_parts[0]["mesh"] < change  # the finer level changes less (measured: 9.1e-5 < 1.07e-4)
     assert b_d.error_estimate[0] > abs(b_d.beta[0] - b_c.beta[0]) / 10

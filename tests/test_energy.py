@@ -24,11 +24,11 @@ def test_rest_state_is_stress_free_at_the_rest_pressure(mat):
     tip = int(d.arrays.tip_uy)
     assert r[tip] == pytest.approx(-0.5 * 2.0 * 0.5, abs=1e-14)  # only the point force γ/2 = s (γ/γ_s)/2
     r[tip] = 0.0
-    assert np.abs(r).max() < 1e-14
+    assert np.abs(r).max() < 2e-15  # measured: 4.4e-16
     other = d.reduce(np.zeros((d.mesh.n_nodes, 2)), np.full(d.mesh.n_vertices, 1.0 - mat.rest_pressure))
     r = np.array(residual(jnp.asarray(other), d.arrays, mat, 2.0, 0.5, n_full=d.n_full))
     r[tip] = 0.0
-    assert np.abs(r).max() > 1e-3  # the wrong multiplier leaves a spurious stress
+    assert np.abs(r).max() > 1.0  # the wrong multiplier leaves a spurious stress (measured: 4/3)
 
 
 def test_formulations_agree_on_volume_preserving_states():
@@ -62,19 +62,25 @@ def test_derivatives_are_consistent():
 
         fd = [(e(z + h * v) - e(z - h * v)) / (2 * h) for h in (4e-6, 2e-6)]
         fd = (4 * fd[1] - fd[0]) / 3  # Richardson: removes the O(h²) term
-        assert abs(fd - float(g @ v)) < 1e-7 * abs(float(g @ v))
+        # measured: 3e-11 (isochoric), 2.7e-9 (paper, Gent paper 2.3e-9)
+        assert abs(fd - float(g @ v)) < 1e-8 * abs(float(g @ v))
         # assembled sparse Hessian against the Hessian-vector product
         H = d.csr(np.asarray(hessian_values(z, d.arrays, mat, 3.0, n_full=d.n_full)))
         hv = np.asarray(hessian_vector_product(z, v, *args, n_full=d.n_full))
-        assert np.abs(H @ np.asarray(v) - hv).max() < 1e-10 * np.abs(hv).max()
-        assert abs(H - H.T).max() < 1e-10 * abs(H).max()
+        assert np.abs(H @ np.asarray(v) - hv).max() < 7e-15 * np.abs(hv).max()  # measured: ≤ 1.5e-15
+        assert abs(H - H.T).max() < 5e-16 * abs(H).max()  # measured: 8.9e-17
 
 
 def test_library_import_leaves_x64_alone():
+    """Importing softridge leaves JAX's float64 flag as JAX's default. The child must not
+    inherit JAX_ENABLE_X64 (a developer or CI that exports JAX_ENABLE_X64=1 would
+    otherwise make it print True and fail this test without any library change)."""
+    import os
     import subprocess
     import sys
 
+    env = {k: v for k, v in os.environ.items() if k != "JAX_ENABLE_X64"}
     code = "import softridge, jax; print(jax.config.jax_enable_x64)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env).stdout
     assert out.strip() == "False"
     assert jax.config.jax_enable_x64  # while the tests themselves run in float64

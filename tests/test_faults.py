@@ -186,12 +186,19 @@ plan = json.loads(os.environ["SOFTRIDGE_TEST_PLAN"])
 out, base = [], plan["base"]
 softridge.sweep(S, 120.0, outputs="ridge_height", resolution="coarse", cache_dir=os.path.join(base, "warm-up"),
                 workers=1, progress=False)  # here, before any fork: every import done once
-t0 = time.perf_counter()
-trial(os.path.join(base, "timing"))  # one whole run in a child: how long the kills may wait
-whole = time.perf_counter() - t0
+whole = float("inf")
+for i in range(3):  # whole runs in a child: how long the kills may wait (the fastest: a busy machine varies)
+    t0 = time.perf_counter()
+    trial(os.path.join(base, f"timing{i}"))
+    whole = min(whole, time.perf_counter() - t0)
 rng = random.Random(plan["seed"])
-for i in range(plan["random_kills"]):
-    out.append(trial(os.path.join(base, f"random{i}"), delay=rng.uniform(0.05, 0.8) * whole))
+killed = tries = 0
+while killed < plan["random_kills"] and tries < 4 * plan["random_kills"]:
+    # a child that finished before its kill is drawn again: the kills must land inside the sweep
+    t = trial(os.path.join(base, f"random{tries}"), delay=rng.uniform(0.05, 0.8) * whole)
+    tries += 1
+    killed += t["killed"]
+    out.append(t)
 for i, hook in enumerate(plan["hooks"]):
     out.append(trial(os.path.join(base, f"hook{i}"), hook=hook))
 print(json.dumps({"whole_run_s": whole, "trials": out}))
@@ -235,8 +242,9 @@ def test_kills_during_cache_writes_lose_no_finished_scene(standin, reference, tm
             partial += 0 < len(done) < len(S)
             mid_file += bool(temps)
         _check_rerun(root, standin, reference)
-    # the random kills (20, at 5–80 % of a whole run) landed half-way through the sweep, many inside a file
-    assert sum(t["killed"] for t in trials if t["hook"] is None) >= 15
+    # the random kills (20, at 5–80 % of the fastest whole run) landed half-way through the sweep, some
+    # inside a file; a child the kill missed was drawn again, at most 4 × as many tries
+    assert sum(t["killed"] for t in trials if t["hook"] is None) == plan["random_kills"]
     assert partial >= 10 and mid_file >= 3, (partial, mid_file, report["whole_run_s"])
 
 

@@ -18,6 +18,9 @@ SCENES = [  # (s, θ_S, n, model, I_m) of the issue's finite-difference table
     (300.0, 120.0, 0.25, "gent", 10.0),
 ]
 STEPS = {"s": 1e-4, "theta_s": 1e-3, "I_m": 1e-4}  # relative for s and I_m, degrees for θ_S
+# implicit derivatives against the central differences of converged re-solves. Measured worst
+# relative differences over the three scenes: ∂β 5.9e-9 (∂β/∂s at s = 100), ∂h_r 4.6e-9
+GRAD_RTOL = 3e-8
 
 
 def _beta(sol, ls, n):
@@ -45,8 +48,8 @@ def test_gradients_match_central_differences(s, theta, n, model, I_m):
             fd = (_beta(plus, ls, n) - _beta(minus, ls, n)) / (2 * h)
             if name in ("s", "theta_s"):
                 fd_h = (plus.ridge_height - minus.ridge_height) / (2 * h)
-                assert float(h_grads[names.index(name)]) == pytest.approx(fd_h, rel=1e-4), name
-        assert float(g) == pytest.approx(fd, rel=1e-4), name
+                assert float(h_grads[names.index(name)]) == pytest.approx(fd_h, rel=GRAD_RTOL), name
+        assert float(g) == pytest.approx(fd, rel=GRAD_RTOL), name
 
 
 def test_warm_resolve_equals_cold_solve():
@@ -55,8 +58,8 @@ def test_warm_resolve_equals_cold_solve():
     warm = softridge.resolve_ridge(solution_for(as_scene(300.0, 120.0, I_m=10.0), "coarse")[0], I_m=12.0)
     assert warm.mesh.n_nodes == cold.mesh.n_nodes
     assert np.allclose(warm.mesh.nodes, cold.mesh.nodes)
-    assert warm.ridge_height == pytest.approx(cold.ridge_height, rel=1e-9)
-    assert np.max(np.abs(warm.displacement - cold.displacement)) < 1e-8
+    assert warm.ridge_height == pytest.approx(cold.ridge_height, rel=3e-14)  # measured: 5.0e-15
+    assert np.max(np.abs(warm.displacement - cold.displacement)) < 1e-12  # measured: 1.5e-13
 
 
 def test_jit_vmap_and_forward_mode():
@@ -73,12 +76,13 @@ def test_jit_vmap_and_forward_mode():
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(s=1.0, theta_s=190.0, n=0.3), "theta_s"),
-    (dict(s=-1.0, theta_s=120.0, n=0.3), "s "),
-    (dict(s=1.0, theta_s=120.0, n=1.2), "n must lie"),
-    (dict(s=1.0, theta_s=120.0, n=0.3, I_m=10.0, model="neo-hookean"), "I_m applies only"),
-    (dict(s=1.0, theta_s=120.0, n=0.3, model="gent"), "model 'gent' needs I_m"),
-    (dict(s=1.0, theta_s=120.0, n=0.3, I_m=-2.0), r"gent: I_m must be a finite number in \(0, ∞\)"),
+    (dict(s=1.0, theta_s=190.0, n=0.3), r"^theta_s must lie in the open interval \(0°, 180°\), got 190\.0°$"),
+    (dict(s=-1.0, theta_s=120.0, n=0.3), r"^s \(= γ_s/\(GH\)\) must lie in \[1e-08, 100000\] .*got -1\.0$"),
+    (dict(s=1.0, theta_s=120.0, n=1.2), r"^n must lie in the open interval \(0, 1\), got 1\.2$"),
+    (dict(s=1.0, theta_s=120.0, n=0.3, I_m=10.0, model="neo-hookean"),
+     r"^I_m applies only to model='gent'; leave it None for 'neo-hookean'$"),
+    (dict(s=1.0, theta_s=120.0, n=0.3, model="gent"), r"^model 'gent' needs I_m$"),
+    (dict(s=1.0, theta_s=120.0, n=0.3, I_m=-2.0), r"^gent: I_m must be a finite number in \(0, ∞\), got -2\.0$"),
 ])
 def test_bad_input_is_rejected_before_compute(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -98,6 +102,7 @@ def test_fit_recovers_the_parameters_that_made_the_data(synthetic):
     # the data generation solved these scenes: later points are warm re-solves, but for a
     # trust-region step to I_m ≈ 2 (measured) where the homotopy from I_m = 10 stalls at s = 100
     assert res.cold_solves <= 1 and res.warm_solves >= 4 * len(synthetic.s)
+    # measured: n = 0.29970 ± 0.00210 (0.14 σ), I_m = 9.33 ± 1.92 (0.35 σ)
     for name, true in (("n", 0.3), ("I_m", 10.0)):
         assert abs(res.estimates[name] - true) <= 2.0 * res.standard_errors[name], name
         assert 0.0 < res.standard_errors[name] < 0.5 * true
@@ -106,12 +111,91 @@ def test_fit_recovers_the_parameters_that_made_the_data(synthetic):
 
 
 def test_fit_input_errors(synthetic):
-    with pytest.raises(ValueError, match="unknown parameter 'I_m' for the neo-hookean law"):
+    with pytest.raises(ValueError, match=r"^fit: unknown parameter 'I_m' for the neo-hookean law; "
+                                         r"choose from \('n', 'amplitude'\)$"):
         softridge.fit_beta(synthetic, fit=("n", "I_m"), model="neo-hookean")
-    with pytest.raises(ValueError, match="unknown parameter"):
+    with pytest.raises(ValueError, match=r"^fit: unknown parameter 'G' for the gent law; choose from \('n', 'I_m', "):
         softridge.fit_beta(synthetic, fit=("n", "G"))
-    with pytest.raises(ValueError, match="theta_s"):
+    with pytest.raises(ValueError, match=r"^theta_s: give the solid angle \(degrees\) here or in the data file$"):
         softridge.fit_beta((synthetic.s, synthetic.beta), fit=("n",))
+
+
+# ---------------------------------------------------------------------------- fits of data the fit did not make
+# The fit solves coarse scenes that other tests solve through the `solve` fixture: `remember`
+# hands those solutions to the fit's cache, so that these fits cost no new static solve.
+LINEAR_THETA, LINEAR_S = 179.4, (0.01, 1.0, 100.0)  # solved coarse (test_ridge_physics), default (test_dissipation)
+
+
+def _remember(solutions):
+    from softridge.ridge import remember
+
+    for sol in solutions:
+        remember(sol)
+
+
+def _within(res, true):
+    """|estimate − truth| in units of the reported standard error."""
+    return abs(res.estimates["n"] - true) / res.standard_errors["n"]
+
+
+def test_fit_to_data_of_a_finer_resolution(solve):
+    """β made on the default mesh, fitted on the coarse one. The coarse mesh's β is 0.03–0.19 %
+    below the default mesh's (measured), so n comes out right, and the standard error is honest
+    both with the data's σ = 2 % and from the residual scatter.
+
+    The sampling of the travelling-wave integral is coarse in both: the coarse sampling's own
+    bias (measured +0.7 … +3.3 % at 120°, s = 1 … 100, 3–8× its error estimate) would move n
+    by 1.8 σ (σ = 2 %) or 3.4 σ (from the scatter) at 120° — a reported library issue, and a
+    default-sampling data set costs a minute here."""
+    s = np.array(LINEAR_S)
+    data = np.array([softridge.beta(x, LINEAR_THETA, 0.3, solution=solve(x, LINEAR_THETA, resolution="default"),
+                                    sampling="coarse").beta[0] for x in s])
+    _remember(solve(x, LINEAR_THETA) for x in s)
+    kw = dict(fit=("n",), theta_s=LINEAR_THETA, model="neo-hookean", n=0.5, resolution="coarse")
+    with_sigma = softridge.fit_beta((s, data, 0.02 * data), **kw)
+    from_scatter = softridge.fit_beta((s, data), **kw)
+    for res in (with_sigma, from_scatter):
+        assert res.converged and res.cold_solves == 0
+        assert abs(res.estimates["n"] - 0.3) < 1e-3  # measured: +2.0e-4 (both)
+    # measured: 0.30020 ± 0.00196 (0.1 σ) with σ = 2 %; 0.30020 ± 0.000081 (2.5 σ) from the scatter
+    assert _within(with_sigma, 0.3) <= 0.5
+    assert _within(from_scatter, 0.3) <= 3.0
+
+
+def test_fit_linear_theory_with_the_large_deformation_model(solve):
+    """Linear theory's β̂ (eq. beta_lin) fitted by the large-deformation β at θ_S = 179.4°,
+    where the two agree within the coarse mesh's 0.5 %: the exponent that made β̂ comes out."""
+    from softridge import linear
+
+    s = np.array(LINEAR_S)
+    data = np.asarray(linear.beta_hat(s, 0.3, 2.0 * np.cos(np.radians(LINEAR_THETA) / 2.0)))
+    _remember(solve(x, LINEAR_THETA) for x in s)
+    kw = dict(fit=("n",), theta_s=LINEAR_THETA, model="neo-hookean", n=0.5, resolution="coarse")
+    with_sigma = softridge.fit_beta((s, data, 0.02 * data), **kw)
+    from_scatter = softridge.fit_beta((s, data), **kw)
+    for res in (with_sigma, from_scatter):
+        assert res.converged and res.cold_solves == 0
+        assert abs(res.estimates["n"] - 0.3) < 1e-3  # measured: −2.0e-4 (both)
+        assert np.abs(res.beta_fit / data - 1.0).max() < 0.01  # measured: 0.55 %
+    # measured: 0.29980 ± 0.00196 (0.1 σ) with σ = 2 %; 0.29980 ± 0.00050 (0.4 σ) from the scatter
+    assert _within(with_sigma, 0.3) <= 0.5
+    assert _within(from_scatter, 0.3) <= 2.0
+
+
+def test_neo_hookean_data_fitted_with_gent(solve):
+    """Neo-Hookean β (2 % noise) fitted with Gent's law: n comes out right, and I_m comes out
+    large with a standard error larger still — the data do not bound I_m from above."""
+    s = (10.0, 100.0, 316.0)  # the scenes of test_ridge_physics::test_gent_saturates_below_neo_hookean
+    exact = np.array([softridge.beta(x, 120.0, 0.3, solution=solve(x, 120.0)).beta[0] for x in s])
+    data = exact * (1.0 + 0.02 * np.random.default_rng(1).standard_normal(len(s)))
+    _remember(solve(x, 120.0, model="gent", I_m=10.0) for x in s)  # warm starts for the Gent scenes
+    res = softridge.fit_beta((np.array(s), data, 0.02 * exact), fit=("n", "I_m"), theta_s=120.0, n=0.5, I_m=20.0,
+                             resolution="coarse", max_iterations=6)
+    assert res.converged and res.model == "gent"
+    # measured: n = 0.3018 ± 0.0026 (0.7 σ), I_m = 1358 ± 6709 (Gent's I_m = 10 lowers h_r by 15 % at s = 316)
+    assert _within(res, 0.3) <= 3.0
+    assert res.estimates["I_m"] > 100.0
+    assert res.standard_errors["I_m"] > 0.5 * res.estimates["I_m"]
 
 
 def test_cli_fit_writes_estimates_and_figure(synthetic, tmp_path, capsys):

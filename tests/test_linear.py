@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import time
 
 import jax
 import jax.numpy as jnp
@@ -95,7 +94,8 @@ def test_beta_hat_matches_mpmath(beta_refs):
     ref = np.array(list(beta_refs.values()))
     got = np.asarray(linear.beta_hat(s, n, 1.0))  # one broadcast call for all pairs
     rel = np.abs(got / ref - 1)
-    assert rel.max() < 1e-8, (s[rel.argmax()], n[rel.argmax()], rel.max())
+    # measured: 1.1e-15 (the library claims ~1e-15)
+    assert rel.max() < 5e-15, (s[rel.argmax()], n[rel.argmax()], rel.max())
 
 
 def test_beta_hat_gamma_ratio_and_broadcast(beta_refs):
@@ -103,12 +103,13 @@ def test_beta_hat_gamma_ratio_and_broadcast(beta_refs):
     got = np.asarray(linear.beta_hat(np.array(S_GRID)[:, None], np.array(N_GRID)[None, :], 1.5))
     ref = 1.5 * np.array([[beta_refs[(s, n)] for n in N_GRID] for s in S_GRID])
     assert got.shape == (len(S_GRID), len(N_GRID))
-    np.testing.assert_allclose(got, ref, rtol=1e-8)
+    np.testing.assert_allclose(got, ref, rtol=5e-15)  # measured: 1.1e-15
 
 
 @pytest.mark.parametrize("s", [1e-6, 1e-2, 1.0, 1e3, 1e6])
 def test_ridge_height_matches_mpmath(s):
-    assert float(linear.ridge_height(s, 1.0)) == pytest.approx(mp_ridge_height(s), rel=1e-8)
+    # measured: ≤ 2.2e-16 (one ulp) for s = 1e-6 … 1e6
+    assert float(linear.ridge_height(s, 1.0)) == pytest.approx(mp_ridge_height(s), rel=1e-15)
 
 
 @pytest.mark.parametrize("n", [0.05, 0.5, 0.95])
@@ -117,12 +118,14 @@ def test_beta_hat_thick_limit(n):
     C(n) = ∫₀^∞ (K Q^{n+1} − Q^n/2) dQ < 0 (the region Q ~ 1, where K ≠ 1/2Q)."""
     binf = float(linear.beta_hat_inf(n, 1.0))
     assert binf == pytest.approx(n * 2 ** (n - 1) / math.cos(n * math.pi / 2), rel=1e-14)
-    assert float(linear.beta_hat(1e-6, n, 1.0)) == pytest.approx(binf, rel=1e-4)
+    # the O(s^{1+n}) correction, measured: 4.2e-7 (n = 0.05), 3.9e-10 (0.5), 5.4e-14 (0.95)
+    assert float(linear.beta_hat(1e-6, n, 1.0)) == pytest.approx(binf, rel=2e-6)
     with mp.workdps(20):
         N = mp.mpf(n)
         C = float(mp.quad(lambda Q: mp_kernel(Q) * Q ** (N + 1) - Q**N / 2, [0, 0.5, 1, 4, 10, 40]))
     s = 1e-4
     slope = (float(linear.beta_hat(s, n, 1.0)) - binf) / s ** (1 + n)
+    # the O(s) correction, measured: 1.8e-4 (n = 0.05), 2.5e-4 (0.5), 3.1e-4 (0.95)
     assert slope == pytest.approx(math.sin(n * math.pi / 2) / math.pi * C, rel=1e-3)
 
 
@@ -133,8 +136,9 @@ def test_beta_hat_gradients_match_finite_differences(s, n):
     g_n = float(jax.grad(linear.beta_hat, argnums=1)(s, n, 1.0))
     fd_s = float(linear.beta_hat(s + ds, n, 1.0) - linear.beta_hat(s - ds, n, 1.0)) / (2 * ds)
     fd_n = float(linear.beta_hat(s, n + dn, 1.0) - linear.beta_hat(s, n - dn, 1.0)) / (2 * dn)
-    assert g_s == pytest.approx(fd_s, rel=1e-6)
-    assert g_n == pytest.approx(fd_n, rel=1e-6)
+    # measured: ≤ 1.3e-9 (∂/∂s), ≤ 2.1e-9 (∂/∂n): the central differences' truncation and round-off
+    assert g_s == pytest.approx(fd_s, rel=1e-8)
+    assert g_n == pytest.approx(fd_n, rel=1e-8)
 
 
 @pytest.mark.parametrize("s", [1e-6, 1e-3, 1.0, 1e4, 1e6])
@@ -146,13 +150,13 @@ def test_surface_profile_at_zero_is_ridge_height(s):
 def test_surface_profile_matches_mpmath(X, s):
     hr = float(linear.ridge_height(s, 1.0))
     got = float(linear.surface_profile(X, s, 1.0))
-    assert abs(got - mp_profile(X, s)) < 1e-10 * hr
+    assert abs(got - mp_profile(X, s)) < 1e-15 * hr  # measured: ≤ 1.5e-16
 
 
 @pytest.mark.parametrize("X, s", [(1e-3, 1e-6), (0.3, 1e-6), (2.0, 1e-3)])
 def test_surface_profile_thick_layer_small_X(X, s):
     hr = float(linear.ridge_height(s, 1.0))
-    assert abs(float(linear.surface_profile(X, s, 1.0)) - mp_profile_ci(X, s)) < 1e-10 * hr
+    assert abs(float(linear.surface_profile(X, s, 1.0)) - mp_profile_ci(X, s)) < 1e-15 * hr  # measured: ≤ 1.3e-16
 
 
 def test_surface_profile_vectorised_and_even():
@@ -161,10 +165,10 @@ def test_surface_profile_vectorised_and_even():
     assert h.shape == X.shape and np.isfinite(h).all()
     np.testing.assert_array_equal(h, h[::-1])
     # far field small against the ridge: h(X) decays (the transform of a smooth F)
-    assert abs(h[0]) < 1e-6 * h[120]
+    assert abs(h[0]) < 1e-15 * h[120]  # measured: 1.1e-16
     g = float(jax.grad(linear.surface_profile, argnums=1)(2.0, 1.0, 1.0))
     fd = float(linear.surface_profile(2.0, 1.0 + 1e-6, 1.0) - linear.surface_profile(2.0, 1.0 - 1e-6, 1.0)) / 2e-6
-    assert g == pytest.approx(fd, rel=1e-6)
+    assert g == pytest.approx(fd, rel=5e-10)  # measured: 9.9e-11
 
 
 @pytest.mark.parametrize("s", [1e-6, 1e6])
@@ -178,19 +182,24 @@ def test_extreme_s_finite(s, n):
     assert float(linear.beta_hat(s, n, 1.0)) > 0
 
 
-def test_beta_hat_thousand_values_one_call():
-    s = jnp.logspace(-3, 4, 1000)
-    linear.beta_hat(s, 0.25, 1.0).block_until_ready()  # compile
-    t0 = time.perf_counter()
-    b = linear.beta_hat(s, 0.25, 1.0).block_until_ready()
-    assert time.perf_counter() - t0 < 1.0
-    assert b.shape == (1000,) and np.isfinite(np.asarray(b)).all()
+def test_beta_hat_thousand_values_one_call(beta_refs):
+    """One vectorised call over 1000 s gives mpmath's values at the grid points and the
+    scalar calls' values elsewhere (its speed is measured in benchmarks/bench_linear.py,
+    not asserted here: a wall-clock bound fails on a busy machine)."""
+    s = np.concatenate([S_GRID, np.geomspace(1e-3, 1e4, 1000 - len(S_GRID))])
+    b = np.asarray(linear.beta_hat(jnp.asarray(s), 0.25, 1.0))
+    assert b.shape == (1000,) and np.isfinite(b).all()
+    np.testing.assert_allclose(b[: len(S_GRID)], [beta_refs[(x, 0.25)] for x in S_GRID], rtol=5e-15)
+    picks = np.arange(len(S_GRID), 1000, 97)
+    np.testing.assert_allclose(b[picks], [float(linear.beta_hat(float(x), 0.25, 1.0)) for x in s[picks]], rtol=1e-14)
 
 
 def test_input_validation():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^s must lie in \(0, 1e\+08\]; got -1$"):
         linear.beta_hat(-1.0, 0.5, 1.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^n must lie in \(0, 1\); got 1$"):
         linear.beta_hat(1.0, 1.0, 1.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^s must lie in \[1e-12, 1e\+16\]; got 0$"):
         linear.surface_profile(1.0, 0.0, 1.0)
+    with pytest.raises(ValueError, match=r"^gamma_ratio must lie in \(0, 2\]; got 2\.5$"):
+        linear.beta_hat(1.0, 0.5, 2.5)

@@ -1,6 +1,7 @@
 """The scikit-fem peer solver of benchmarks/bench_peer.py solves softridge's discrete problem.
 
-Skipped without scikit-fem (CI installs .[dev] only; `pip install softridge[peer]`).
+The only check against an independent assembly, so it is never skipped: scikit-fem is in
+the dev extra (`pip install -e '.[dev]'`), and a missing scikit-fem is an import error here.
 """
 
 import sys
@@ -8,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import skfem  # noqa: F401  (a hard dependency of this file: fail, do not skip, without it)
 
-pytest.importorskip("skfem")
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 import bench_peer  # noqa: E402
 
@@ -31,14 +32,14 @@ def test_same_discrete_equations(small):
     assert bench_peer.check_midpoints(mesh, problem.basis, bench_peer.dof_map(mesh, problem.basis)) < 1e-15
     out = bench_peer.check_against_softridge(mesh, problem)
     assert out["same_constraints"] and out["tip_dof_matches"]
-    assert out["residual_rel_diff"] < 1e-12
-    assert out["tangent_rel_diff"] < 1e-12
+    assert out["residual_rel_diff"] < 3e-15  # measured: 5.5e-16
+    assert out["tangent_rel_diff"] < 4e-15  # measured: 7.9e-16
 
 
 def test_tangent_is_the_derivative_of_the_residual(small):
     errors = bench_peer.check_tangent_fd(small[1], eps=(1e-5, 1e-6))
-    assert errors["1e-06"] < 1e-5
-    assert errors["1e-06"] < 0.05 * errors["1e-05"]  # second order in ε
+    assert errors["1e-06"] < 1e-6  # measured: 2.7e-7
+    assert errors["1e-06"] / errors["1e-05"] == pytest.approx(0.01, rel=0.01)  # second order in ε (measured: 0.01000)
 
 
 def test_same_ridge_height_at_small_load(small):
@@ -51,4 +52,4 @@ def test_same_ridge_height_at_small_load(small):
     z, st, _ = newton(newton_problem(disc, NeoHookean(formulation="paper"), bench_peer.S, load), rest)
     assert st.converged
     h_sr = z[int(disc.arrays.tip_uy)]
-    assert abs(x[problem.tip_uy] - h_sr) <= 1e-10 * abs(h_sr)
+    assert abs(x[problem.tip_uy] - h_sr) <= 2e-14 * abs(h_sr)  # measured: 3.7e-15

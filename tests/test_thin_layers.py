@@ -26,19 +26,19 @@ def _h(ds, i):
 
 
 def test_quarter_power_law_up_to_s_1e4(thin):
-    """d ln h_r/d ln s over [1e3, 1e4] is 0.25 ± 0.02 (linear theory: 0.257), and the error
+    """d ln h_r/d ln s over [1e3, 1e4] is 0.25 ± 0.01 (linear theory: 0.257), and the error
     estimates bound the slope well inside that band."""
     assert (thin["converged"].values == 1).all()
     h = [_h(thin, i) for i in range(3)]
     err = thin["ridge_height_error"].isel(theta_s=0).values
     slope = np.log(h[2] / h[1]) / np.log(10.0)
-    assert slope == pytest.approx(0.25, abs=0.02)
+    assert slope == pytest.approx(0.25, abs=0.01)  # measured: 0.2534
     worst = max(abs(np.log((h[2] + a * err[2]) / (h[1] - a * err[1])) / np.log(10.0) - slope) for a in (-1, 1))
-    assert worst < 0.005
+    assert worst < 4e-4  # measured: 7.9e-5
     lin = np.asarray(linear.ridge_height(np.array([1e3, 1e4]), 1.0))
-    assert slope == pytest.approx(np.log(lin[1] / lin[0]) / np.log(10.0), abs=0.01)
+    assert slope == pytest.approx(np.log(lin[1] / lin[0]) / np.log(10.0), abs=0.01)  # measured: −0.0037
     # over [1e2, 1e3] the slope is steeper, as in linear theory (0.271)
-    assert np.log(h[1] / h[0]) / np.log(10.0) > slope + 0.01
+    assert np.log(h[1] / h[0]) / np.log(10.0) > slope + 0.01  # measured: 0.2697 against 0.2534
 
 
 def _scaled_profile(ds, i, grid):
@@ -53,15 +53,15 @@ def test_profiles_become_self_similar(thin):
     grid = np.linspace(0.0, 2.0, 101)
     p = [_scaled_profile(thin, i, grid) for i in range(3)]
     thick_pair, thin_pair = np.abs(p[1] - p[0]).max(), np.abs(p[2] - p[1]).max()
-    assert thin_pair < 0.6 * thick_pair
-    assert thin_pair < 0.01
+    assert thin_pair < 0.6 * thick_pair  # measured: 0.39
+    assert thin_pair < 0.01  # measured: 0.0042
 
 
 def test_ridge_heights_collapse_over_theta_at_s_100(solve):
     """h_r γ_s/(γH) at s = 100 for θ_S = 179.4°, 120°, 82.8° lie within 10% of their mean."""
     scaled = np.array([solve(100.0, th).ridge_height / (2 * np.cos(np.radians(th) / 2)) for th in (179.4, 120.0, 82.8)])
-    assert np.abs(scaled / scaled.mean() - 1.0).max() < 0.10
-    assert scaled[0] == pytest.approx(float(linear.ridge_height(100.0, 1.0)), rel=0.02)  # 179.4°: linear
+    assert np.abs(scaled / scaled.mean() - 1.0).max() < 0.10  # measured: 0.071
+    assert scaled[0] == pytest.approx(float(linear.ridge_height(100.0, 1.0)), rel=1e-4)  # 179.4°: linear (2.1e-5)
 
 
 def _det_F_range(sol):
@@ -80,7 +80,7 @@ def test_isochoric_form_keeps_incompressibility_on_thin_layers(solve):
     assert iso.ridge_height == pytest.approx(old.ridge_height, abs=iso.error_estimate + old.error_estimate)
     lo_iso, hi_iso = _det_F_range(iso)
     lo_old, hi_old = _det_F_range(old)
-    assert 1.0 - lo_old > 2.0 * (1.0 - lo_iso)
+    assert 1.0 - lo_old > 5.0 * (1.0 - lo_iso)  # measured: min det F 0.211 (paper) against 0.907 (8.5×)
     assert lo_iso > 0.0  # admissible: the isochoric W needs det F > 0
 
 

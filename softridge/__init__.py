@@ -5,7 +5,7 @@ import: call :func:`enable_x64` (the command line, tests and examples do) or set
 the environment variable ``JAX_ENABLE_X64=1`` before the first solve.
 """
 
-from . import asymptotics, data, linear, materials, tip, units
+from . import asymptotics, data, linear, materials, rheology, tip, units
 from ._config import enable_x64
 from .beta import BetaResult, beta
 from .compilation import enable_compilation_cache
@@ -16,10 +16,12 @@ from .dissipation import DissipationFields, Sampling, dissipation_fields
 from .errors import SolverError
 from .fit import FitResult, fit_beta, synthetic_beta_data
 from .force import ForceResult, force_at
-from .kernel import PowerLaw
+from .force_velocity import ForceVelocity, dissipation_force, dissipation_value
+from .kernel import PowerLaw, PronyKernel
 from .materials import Gent, Material, NeoHookean
 from .newton import NewtonOptions
 from .resolution import PRESETS, Resolution
+from .rheology import ChassetThirion, Prony, PronyFit, Rheology, RheologyData, fit_prony, from_measurements
 from .ridge import resolve_ridge, solve_ridge
 from .scene import Scene, as_scene
 from .solution import RidgeSolution
@@ -74,4 +76,16 @@ __all__ = [
     "load_sweep",
     "save_sweep",
     "sweep",
+    "ChassetThirion",
+    "ForceVelocity",
+    "Prony",
+    "PronyFit",
+    "PronyKernel",
+    "Rheology",
+    "RheologyData",
+    "dissipation_force",
+    "dissipation_value",
+    "fit_prony",
+    "from_measurements",
+    "rheology",
 ]

@@ -1,4 +1,5 @@
 """Command line: ``softridge ridge|beta|linear --s S --theta DEG [...]``, ``softridge fit DATA.csv``,
+``softridge force --s S --theta DEG --H M --U M/S … (--rheology FILE.csv | --n N --lam S --G PA)``,
 ``softridge sweep CONFIG.toml``, ``softridge figures --out DIR [--quick]``.
 
 Exit codes: 0 success; 2 bad input (the message names the parameter, and the file and
@@ -74,6 +75,22 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("--out", type=Path, default=None, help="write OUT.png (data, fit, linear and NH curves), OUT.json")
     f.add_argument("--no-compare", action="store_true", help="skip the Neo-Hookean comparison curve (saves solves)")
     f.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
+    fo = sub.add_parser("force", help="force–velocity curve D(U), F = D/U, cos θ_eq − cos θ for a rheology "
+                        "(see softridge.force_velocity)")
+    fo.add_argument("--s", type=float, required=True, help="s = γ_s/(GH) in [1e-8, 1e5]")
+    fo.add_argument("--theta", type=float, required=True, help="solid angle θ_S in degrees, in (0, 180)")
+    fo.add_argument("--H", type=float, required=True, help="layer thickness H [m] > 0")
+    fo.add_argument("--U", type=float, nargs="+", required=True, help="contact-line speed(s) U [m/s] > 0")
+    fo.add_argument("--rheology", type=Path, default=None,
+                    help="G′, G″ CSV (softridge rheology data v1, see softridge.rheology), fitted by a Prony series")
+    fo.add_argument("--n", type=float, default=None, help="Chasset–Thirion exponent in (0, 1) (without --rheology)")
+    fo.add_argument("--lam", type=float, default=None, help="Chasset–Thirion relaxation time λ [s] > 0")
+    fo.add_argument("--G", type=float, default=None, help="Chasset–Thirion static shear modulus G [Pa] > 0")
+    fo.add_argument("--theta-eq", type=float, default=None, help="liquid equilibrium angle [deg]: prints θ(U)")
+    fo.add_argument("--model", choices=MODELS, default=None, help="the law (default: gent with --Im, else neo-hookean)")
+    fo.add_argument("--Im", type=float, default=None, help="Gent's I_m > 0 (model gent only)")
+    fo.add_argument("--resolution", choices=RESOLUTIONS, default="default")
+    fo.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
     w = sub.add_parser("sweep", help="outputs over a parameter grid from a TOML file → NetCDF (see softridge.sweep)")
     w.add_argument("config", type=Path, help="TOML: s, theta_s, n, I_m, model, outputs, resolution, cache_dir, out, …")
     w.add_argument("--out", type=Path, default=None, help="result file .nc or .zarr (default: config's out, "
@@ -182,6 +199,52 @@ def _beta(args) -> int:
     print(f"h_r/H = {res.solution.ridge_height:.6g};  solve {res.solve_time:.2f} s, β {res.wall_time:.2f} s")
     if args.json:
         print(json.dumps(res.summary()))
+    return 0
+
+
+def _force(args) -> int:
+    from .checks import validate_n
+    from .force_velocity import check_speeds, dissipation_force
+    from .rheology import ChassetThirion, check_rheology, fit_prony
+    from .scene import as_scene
+
+    scene = as_scene(args.s, args.theta, model=args.model, I_m=args.Im)
+    check_speeds(args.U)
+    ct = {"--n": args.n, "--lam": args.lam, "--G": args.G}
+    fit = None
+    if args.rheology is not None:
+        given = [k for k, v in ct.items() if v is not None]
+        if given:
+            raise ValueError(f"--rheology: give either a rheology file or {', '.join(ct)}, not both ({given[0]})")
+        fit = fit_prony(args.rheology)
+        rheology = fit.rheology
+    else:
+        missing = [k for k, v in ct.items() if v is None]
+        if missing:
+            raise ValueError(f"{missing[0]}: give --rheology FILE.csv, or all of --n, --lam and --G "
+                             "(Chasset–Thirion)")
+        validate_n(args.n)
+        for k in ("--lam", "--G"):
+            if not ct[k] > 0.0:
+                raise ValueError(f"{k} must be > 0, got {ct[k]!r}")
+        rheology = check_rheology(ChassetThirion(args.n, args.lam, args.G))
+    if not args.H > 0.0:
+        raise ValueError(f"--H (layer thickness, m) must be > 0, got {args.H!r}")
+    if args.theta_eq is not None and not 0.0 < args.theta_eq < 180.0:
+        raise ValueError(f"--theta-eq must lie in (0, 180) degrees, got {args.theta_eq!r}")
+    _setup()
+    res = dissipation_force(scene, rheology, args.U, H=args.H, theta_eq=args.theta_eq, resolution=args.resolution)
+    if fit is not None:
+        print(f"Prony fit: {fit.rheology.terms} terms, RMS misfit {fit.rms:.2g} ({fit.criterion})")
+    print(f"γ = {res.gamma:.6g} N/m;  h_r/H = {res.solution.ridge_height:.6g}")
+    for i, U in enumerate(res.U):
+        theta = "" if res.theta is None else f"  θ = {res.theta[i]:.4f}°"
+        print(f"U = {U:.4g} m/s:  D = {res.dissipation[i]:.6g} W/m  F = {res.force[i]:.6g} N/m  "
+              f"cos θ_eq − cos θ = {res.delta_cos[i]:.6g} (linear {res.delta_cos_linear[i]:.6g}){theta}  "
+              f"tan δ(U/h_r) = {res.loss_tangent[i]:.3g}{'' if res.valid[i] else ' (beyond leading order)'}")
+    if args.json:
+        print(json.dumps(res.summary() | ({"prony_rms": fit.rms, "prony_terms": fit.rheology.terms}
+                                          if fit is not None else {})))
     return 0
 
 
@@ -295,7 +358,7 @@ def main(argv=None) -> int:
 
     argv = sys.argv[1:] if argv is None else list(argv)
     commands = {"ridge": _ridge, "beta": _beta, "linear": _linear, "fit": _fit, "sweep": _sweep,
-                "export": _export}
+                "export": _export, "force": _force}
     try:
         if argv[:1] == ["figures"]:
             from .figures import main as figures

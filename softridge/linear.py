@@ -13,6 +13,8 @@ surface-energy ratio. K(Q) is the elastic kernel of the layer, eq. (31) of the p
   (γ/(GH) = (γ/γ_s) s; the printed integrand over ℝ is even in Q).
 * :func:`beta_hat_inf` — its half-space limit β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2),
   eq. (32).
+* :func:`dissipation_hat` — D̂/(γU) of eq. (30) for any G*(ω) (a measured rheology):
+  G″(QU/H)/G in place of the power law's (γ_s/GH)^n Q^n sin(nπ/2)(U/U*)^n.
 
 Written in JAX: vectorised (s, n and X broadcast), differentiable with jax.grad,
 no overflow at large Q. Call softridge.enable_x64() first (float64).
@@ -367,3 +369,75 @@ def thick_layer_ridge_height(s):
     c = math.pi * float(ridge_height(tiny, 1.0)) / tiny - 0.5 * math.log(1.0 / tiny)
     s = np.asarray(s, float)
     return s / math.pi * (0.5 * np.log(1.0 / s) + c)
+
+
+# ---------------------------------------------------------------------------
+# D̂/(γU) for any G*(ω) (eq. (30) with the power law's G″ replaced, see dissipation_hat):
+# the integrand K Q G″(QU/H)/(1 + sQ²K)² on Gauss panels uniform in ln Q from _D_LOW to
+# _D_TOP/s (where K = 1/2Q and sQ ≫ 1), and above it the tail of ½ G″/(sQ/2)² with G″
+# continued as the power of Q it has at the top (its log-slope there, < 1).
+_D_LOW, _D_TOP, _D_PANELS, _D_NODES = 1e-10, 1e12, 160, 10
+_DX, _DW = np.polynomial.legendre.leggauss(_D_NODES)
+readonly(_DX, _DW)
+
+
+def dissipation_hat(s, gamma_ratio, speed, loss_ratio):
+    """Linear theory of D/(γU) = cos θ_eq − cos θ for any complex modulus G*(ω), to leading order.
+
+    Eq. (30) (beta_lin) with the power law's factor (γ_s/GH)^n Q^n sin(nπ/2)(U/U*)^n —
+    its G″(qU)/G at the wavenumber q = Q/H — replaced by the rheology's G″(QU/H)/G:
+
+        D̂/(γU) = (γ/γ_s) s (1/π) ∫₀^∞ K(Q) Q G″(QU/H)/G / (1 + sQ²K)² dQ.
+
+    For the Chasset–Thirion G″ this is β̂ (U/U*)^n (`beta_hat`). Vectorised over the
+    speeds; differentiable in everything ``loss_ratio`` closes over.
+
+    Parameters
+    ----------
+    s : float
+        γ_s/(GH), 0 < s ≤ 1e8.
+    gamma_ratio : float
+        γ/γ_s ∈ (0, 2].
+    speed : float or array
+        U/H [1/s], > 0.
+    loss_ratio : callable
+        ω [rad/s] (an array) ↦ G″(ω)/G, JAX-traceable, growing slower than ω at large ω
+        (e.g. `softridge.rheology.Prony.loss_ratio`).
+
+    Returns
+    -------
+    jax.Array
+        The shape of ``speed``.
+
+    Raises
+    ------
+    ValueError
+        For concrete s, γ/γ_s or speeds out of range.
+
+    Example
+    -------
+    >>> import math
+    >>> ct = lambda w: w ** 0.5 * math.sin(math.pi / 4)          # G″/G of n = ½, λ = 1 s
+    >>> d = dissipation_hat(1.0, 1.0, 1.0, ct)                   # U/U* = λU/(sH) = 1
+    >>> round(float(d), 6), round(float(beta_hat(1.0, 0.5, 1.0)), 6)
+    (0.449663, 0.449663)
+    """
+    check_range("s", s, *S_RANGE_BETA, hi_closed=True)
+    check_range("gamma_ratio", gamma_ratio, 0.0, GAMMA_RATIO_MAX, hi_closed=True)
+    check_range("speed", speed, 0.0, math.inf)
+    s = jnp.asarray(s, dtype=float)
+    v = jnp.asarray(speed, dtype=float)
+    lo, top = math.log(_D_LOW), jnp.log(_D_TOP / s)
+    edges = lo + (top - lo) * jnp.linspace(0.0, 1.0, _D_PANELS + 1)
+    a, b = edges[:-1, None], edges[1:, None]
+    t = (0.5 * (b - a) * _DX[None, :] + 0.5 * (a + b)).ravel()
+    Q = jnp.exp(t)
+    w = (0.5 * (b - a) * _DW[None, :]).ravel() * Q  # dQ = Q dt
+    K = kernel(Q)
+    loss = loss_ratio(v[..., None] * Q)  # (..., M)
+    body = jnp.sum(w * K * Q * loss / (1.0 + s * Q**2 * K) ** 2, axis=-1)
+    Qt = jnp.exp(top)
+    g1, g0 = loss_ratio(v * Qt), loss_ratio(v * Qt / 1.1)
+    slope = jnp.clip(jnp.log(jnp.maximum(g1, 1e-300) / jnp.maximum(g0, 1e-300)) / math.log(1.1), -10.0, 0.99)
+    tail = 2.0 * g1 / (s**2 * Qt * (1.0 - slope))  # ∫_Qt^∞ ½ G″(Qt)(Q/Qt)^m (2/(sQ))² dQ
+    return jnp.asarray(gamma_ratio, dtype=float) * s * (body + tail) / math.pi

@@ -18,11 +18,11 @@ ROOT = pathlib.Path(softridge.__file__).parent
 # primitives → discretisation → solvers → scene results → workflows → faces
 LAYERS = {
     0: {"_config", "compilation", "angles", "checks", "errors", "frozen", "solver_cache", "kernel", "element", "units",
-        "materials", "materials.base", "materials.neo_hookean", "materials.gent", "materials.yeoh"},
+        "rheology", "materials", "materials.base", "materials.neo_hookean", "materials.gent", "materials.yeoh"},
     1: {"mesh", "assembly", "energy", "locate", "scene", "resolution", "linear", "asymptotics"},
     2: {"linsolve", "newton", "continuation", "implicit"},
     3: {"solution", "ridge", "dissipation", "beta", "sensitivity", "tip", "export"},
-    4: {"differentiable", "fit", "sweep", "cache", "data", "force"},
+    4: {"differentiable", "fit", "sweep", "cache", "data", "force", "force_velocity"},
     5: {"cli", "figures", "plotting", "__init__"},
 }
 LAYER = {m: k for k, ms in LAYERS.items() for m in ms}

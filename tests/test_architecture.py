@@ -121,3 +121,31 @@ def test_importing_the_core_does_not_load_matplotlib(module):
     code = f"import {module}, sys; print(any(m.startswith('matplotlib') for m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["linear", "--s", "1", "--theta", "120", "--n", "0.5"]])
+def test_help_and_linear_theory_do_not_load_the_fem_or_plotting(argv):
+    """`softridge --help` and `softridge linear` import neither matplotlib nor SciPy's sparse
+    solvers (the package's names are loaded on first use)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, contextlib, io\nfrom softridge.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    try:\n        code = main(sys.argv[1:])\n    except SystemExit as e:\n        code = e.code\n"
+            "heavy = sorted(m for m in sys.modules if m.split('.')[0] == 'matplotlib' or m.startswith('scipy.sparse')"
+            " or m in ('softridge.ridge', 'softridge.assembly'))\n"
+            "print(code, heavy)")
+    out = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "0 []", out
+
+
+def test_every_public_name_resolves():
+    """The lazily loaded names of the package are all there, and each is the object its module
+    defines (`softridge.beta` and `softridge.sweep` the functions, not their modules)."""
+    import types
+
+    for name in softridge.__all__:
+        assert getattr(softridge, name) is not None, name
+    assert callable(softridge.beta) and callable(softridge.sweep)
+    assert not isinstance(softridge.beta, types.ModuleType)

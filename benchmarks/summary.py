@@ -76,9 +76,11 @@ def _scaling(conv) -> list[str]:
 def _sampling(scan) -> list[str]:
     rows = scan["rows"]
     points = sorted({r["points"] for r in rows})
-    out = [f"Cost of one β evaluation (n = {scan['n']}) against its sampling — product integration with exact pair "
-           "weights, O(L·P²) for L lines of P points per half line; time ∝ (L·P²)^"
-           f"{scan['time_vs_lines_points2_loglog_slope']:.2f}. Each cell: warm time, and |β − β(densest)|/β.", "",
+    slope = scan.get("time_vs_lines_points_loglog_slope")
+    out = [f"Cost of one β evaluation (n = {scan['n']}) against its sampling — the default method (exponential "
+           "sum), O(L·P) for L lines of P points per half line"
+           + (f"; time ∝ (L·P)^{slope:.2f}" if slope is not None else "")
+           + ". Each cell: warm time, and |β − β(densest)|/β.", "",
            "| lines/octave (lines) | " + " | ".join(f"P = {p}" for p in points) + " |",
            "|---" * (1 + len(points)) + "|"]
     for m in sorted({r["lines_per_octave"] for r in rows}):
@@ -140,13 +142,50 @@ def main() -> str:
         lines.append("")
     beta = _load("beta.json")
     if beta:
-        b = beta["beta_from_solution"]
-        lines += ["## β", "", f"θ_S = 120°, s = 1, default ({beta['scene']['dofs']} DOFs): β from an existing "
-                  f"solution {b['1 n']['median_s']:.2f} s for one n, {b['4 n']['median_s']:.2f} s for four n "
-                  f"(error estimate included: three β evaluations per n); `softridge beta` cold in a fresh process "
-                  f"{beta['cli_cold_s']:.1f} s. Target: ≤ 2 s from a solution, ≤ 20 s cold.", ""]
+        w = beta["beta_with_estimate"]
+        lines += ["## β from a solution", "",
+                  f"θ_S = 120°, s = {beta['scene']['s']:g}, {beta['scene']['resolution']} "
+                  f"({beta['scene']['dofs']} DOFs), with its error estimate (the solution's and the coarser "
+                  "level's field on the default lines, and the solution on a coarser sampling). "
+                  "`exact`: product integration of the (X̃ − X)^−n kernel, O(points²) per line; `expsum`: "
+                  "the kernel as a sum of exponentials, O(points) per line; `one call`: every n in one pass "
+                  "(what `softridge.beta` does). Difference: largest |β_expsum/β_exact − 1| (the exact "
+                  "method's 2×2-Gauss far pairs carry ~1e-8).", "",
+                  "| n | method | median [s] | β | error estimate | expsum vs exact |", "|---|---|---|---|---|---|"]
+        for v in w.values():
+            for method in ("exact", "expsum", "expsum one call"):
+                x = v[method]
+                err = [sum(parts) for parts in zip(*x["error_parts"].values(), strict=True)]
+                diff = f"{max(v['relative_difference_expsum_exact']):.1e}" if method != "exact" else "ref"
+                lines.append(f"| {', '.join(f'{n:g}' for n in v['n'])} | {method} | {x['median_s']:.3f} | "
+                             f"{', '.join(f'{b:.7f}' for b in x['beta'])} | {', '.join(f'{e:.1e}' for e in err)} "
+                             f"| {diff} |")
+        c = beta["compile_s"]
+        lines += ["", "First-call XLA compilation [s]: " + ", ".join(f"{k} {v:.1f}" for k, v in c.items())
+                  + f". `softridge beta` cold in a fresh process {beta['cli_cold_s']:.1f} s.", ""]
+        cost = beta["cost_vs_points"]
+        lines += [f"Cost of one β against points per line (n = {cost['n']}, {cost['lines_per_octave']} lines "
+                  "per octave):", "", "| points | exact [s] | expsum [s] | ratio | relative difference |",
+                  "|---|---|---|---|---|"]
+        lines += [f"| {r['points']} | {r['exact_s']:.3f} | {r['expsum_s']:.3f} | {r['ratio_expsum_to_exact']:.2f} | "
+                  f"{r['relative_difference']:.1e} |" for r in cost["rows"]]
+        lines += ["", "![beta_cost.png](results/beta_cost.png)", ""]
         if "sampling_scan" in beta:
             lines += _sampling(beta["sampling_scan"])
+    cold = _load("cold.json")
+    if cold:
+        sc = cold["scene"]
+        lines += ["## A cold solve, taken apart", "",
+                  f"θ_S = {sc['theta_s']:g}°, s = {sc['s']:g}, {sc['resolution']}, each in a fresh process "
+                  f"(medians of {cold['repeats']}); JAX's persistent compilation cache off, empty (the first "
+                  "process on a machine) or filled by the process before (every later one). CLI: the wall time "
+                  "of `softridge ridge --s 1 --theta 120` in the same cache state.", "",
+                  "| cache | import [s] | XLA compilations | compile [s] | cache hits | solve [s] | CLI [s] |",
+                  "|---|---|---|---|---|---|---|"]
+        for state, x in cold["summary"].items():
+            lines.append(f"| {state} | {x['import_s']:.2f} | {x['compiles']} | {x['compile_s']:.2f} | "
+                         f"{x['cache_hits']} | {x['solve_s']:.2f} | {x['cli_median_s']:.2f} |")
+        lines.append("")
     grad = _load("gradients.json")
     if grad:
         lines += ["## Gradients", "", "| scene | β [s] | value and grad [s] | ratio |", "|---|---|---|---|"]
@@ -227,9 +266,6 @@ def main() -> str:
                              f"{name.replace('_', ' ')} | {x['ridge_height']:.12f} | {rel} | "
                              f"{x['newton_iterations']} | {x['cold_s']:.2f} | {x['warm_s']:.2f} | {ratios} |")
         lines.append("")
-    lines += ["## Not yet measured", "",
-              "A faster scheme for the travelling-wave integral (sum of exponentials) against the product "
-              "integration used now.", ""]
     text = "\n".join(lines)
     (HERE / "README.md").write_text(text)
     return text

@@ -45,6 +45,7 @@ from collections.abc import Mapping
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
+import jax
 import numpy as np
 
 from .cache import SceneCache, scene_key
@@ -58,7 +59,8 @@ from .solution import RidgeSolution
 
 STATIC_OUTPUTS = ("ridge_height", "tip_angle", "profile")
 LINEAR_OUTPUTS = ("beta_linear", "beta_hat_inf", "ridge_height_linear")
-OUTPUTS = STATIC_OUTPUTS + ("beta",) + LINEAR_OUTPUTS
+# "dissipation": D(U) of `force_velocity.dissipation_force` for a rheology, over a U dimension
+OUTPUTS = STATIC_OUTPUTS + ("beta", "dissipation") + LINEAR_OUTPUTS
 PROFILE_POINTS = 200
 
 
@@ -78,6 +80,9 @@ class SceneTask:
     cache_root: str | None
     version: str
     retry_failed: bool = False  # recompute a scene whose failure is cached
+    # (rheology, speeds U [m/s], H [m]) for "dissipation"; one per sweep, so not part of a
+    # task's identity (a Prony series holds arrays, which do not hash)
+    force: tuple | None = dataclasses.field(default=None, compare=False)
 
     @property
     def key(self) -> str:
@@ -98,14 +103,28 @@ def _beta_key(sampling: Sampling, n: float) -> str:
     return f"beta[{sampling.lines_per_octave},{sampling.points},{sampling.first_depth!r}][n={n!r}]"
 
 
-def _missing(task: SceneTask, stored: dict) -> tuple[list, list]:
+def _rheology_key(rheology) -> str:
+    """The rheology's law and parameters, to the last bit, as a cache key."""
+    leaves = [np.asarray(x, float).ravel().tolist() for x in jax.tree_util.tree_leaves(rheology)]
+    return f"{type(rheology).__name__}{[[float(v).hex() for v in x] for x in leaves]}"
+
+
+def _dissipation_key(sampling: Sampling, force: tuple, U: float) -> str:
+    rheology, _, H = force
+    return (f"dissipation[{sampling.lines_per_octave},{sampling.points},{sampling.first_depth!r}]"
+            f"[{_rheology_key(rheology)}][H={H!r}][U={U!r}]")
+
+
+def _missing(task: SceneTask, stored: dict) -> tuple[list, list, list]:
     if "failure" in stored and not task.retry_failed:
-        return [], []  # a cached failure: nothing to compute unless asked to retry
+        return [], [], []  # a cached failure: nothing to compute unless asked to retry
     static = [o for o in task.static if (o if o != "profile" else f"profile[{PROFILE_POINTS}]") not in stored]
-    if "ridge_height" not in stored and task.ns:
+    if "ridge_height" not in stored and (task.ns or task.force):
         static.append("ridge_height")  # every scene records its static numbers
     ns = [n for n in task.ns if _beta_key(task.sampling, n) not in stored]
-    return static, ns
+    speeds = [] if task.force is None else [u for u in task.force[1]
+                                            if _dissipation_key(task.sampling, task.force, u) not in stored]
+    return static, ns, speeds
 
 
 def _static_record(sol: RidgeSolution) -> dict:
@@ -143,12 +162,13 @@ def run_scene(task: SceneTask, start=None) -> SceneResult:
     """Compute what ``task`` is missing; ``start`` is the neighbour (a solution, a
     SceneResult, a cache key, or None) used only if a static solve is needed."""
     from .beta import beta
+    from .force_velocity import dissipation_force
     from .ridge import solve_ridge
 
     cache = SceneCache(task.cache_root) if task.cache_root else None
     stored = cache.outputs(task.key) if cache else {}
-    static, ns = _missing(task, stored)
-    if not static and not ns:
+    static, ns, speeds = _missing(task, stored)
+    if not static and not ns and not speeds:
         if "failure" in stored:
             return SceneResult(stored, None, solved=False, from_cache=True, error=stored["failure"])
         return SceneResult(stored, cache.solution(task.key), solved=False, from_cache=True)  # the next scene's start
@@ -165,6 +185,13 @@ def run_scene(task: SceneTask, start=None) -> SceneResult:
             res = beta(p, n=ns, solution=sol, sampling=task.sampling)
             for n, b, e in zip(res.n, res.beta, res.error_estimate, strict=True):
                 new[_beta_key(task.sampling, n)] = [b, e]
+        if speeds:
+            rheology, _, H = task.force
+            fv = dissipation_force(p, rheology, speeds, H=H, solution=sol, sampling=task.sampling)
+            for j, u in enumerate(speeds):
+                new[_dissipation_key(task.sampling, task.force, u)] = [
+                    float(fv.dissipation[j]), float(fv.delta_cos[j]), float(fv.delta_cos_error[j]),
+                    float(fv.loss_tangent[j])]
     except (SolverError, FloatingPointError) as err:
         message = f"{type(err).__name__}: {err}"
         if cache:  # a rerun reports it without solving again (retry_failed=True solves again)
@@ -236,7 +263,7 @@ def _values(name: str, values, check) -> tuple:
     return out
 
 
-def _check_outputs(outputs, n) -> tuple:
+def _check_outputs(outputs, n, rheology=None) -> tuple:
     if isinstance(outputs, str):
         outputs = (outputs,)
     what = f"outputs must be one of {OUTPUTS} or a non-empty list of them"
@@ -253,6 +280,8 @@ def _check_outputs(outputs, n) -> tuple:
     needs_n = [o for o in outputs if o in ("beta", "beta_linear", "beta_hat_inf")]
     if needs_n and n is None:
         raise _Invalid("outputs", f"outputs {needs_n} need the exponents n (n ∈ (0, 1))")
+    if "dissipation" in outputs and rheology is None:
+        raise _Invalid("outputs", "output 'dissipation' needs rheology=, U= (speeds, m/s) and H= (m)")
     return outputs
 
 
@@ -330,10 +359,11 @@ class _Arguments:
     cache: SceneCache | None
     workers: int | None
     materials: dict
+    force: tuple | None  # (rheology, U, H) for "dissipation"
 
 
 def _arguments(s, theta_s, n, I_m, model, outputs, resolution, sampling, progress, client, cache_dir, workers,
-               on_failure, retry_failed) -> _Arguments:
+               on_failure, retry_failed, rheology=None, U=None, H=None) -> _Arguments:
     """Every argument of `sweep` checked (no compute); `_Invalid` names the key."""
 
     def keyed(key, check, *args):
@@ -353,8 +383,24 @@ def _arguments(s, theta_s, n, I_m, model, outputs, resolution, sampling, progres
     else:
         keyed("model" if I_m is None else "I_m", lambda: as_material(model=model, I_m=I_m))  # a stray I_m
         im_vals = (None,)
-    outputs = _check_outputs(outputs, n)
+    outputs = _check_outputs(outputs, n, rheology)
     n_vals = () if n is None else _values("n", n, validate_n)
+    force = None
+    if "dissipation" in outputs:
+        from .force_velocity import check_speeds
+        from .rheology import check_rheology
+
+        rheology = keyed("rheology", check_rheology, rheology)
+        if U is None or H is None:
+            raise _Invalid("U" if U is None else "H", "output 'dissipation' needs U= (speeds, m/s) and H= (m)")
+        speeds = tuple(float(u) for u in keyed("U", check_speeds, U))
+        if len(set(speeds)) != len(speeds):
+            raise _Invalid("U", f"U has repeated values: {list(speeds)}")
+        if not (_is_number(H) and math.isfinite(H) and H > 0):
+            raise _Invalid("H", f"H (the layer thickness, m) must be a finite number > 0, got {H!r}")
+        force = (rheology, speeds, float(H))
+    elif rheology is not None or U is not None or H is not None:
+        raise _Invalid("rheology", "rheology, U and H apply only to the output 'dissipation'")
     res = keyed("resolution", get_resolution, resolution)
     smp = keyed("sampling", sampling_for, res, sampling)
     if not isinstance(progress, bool):
@@ -366,7 +412,7 @@ def _arguments(s, theta_s, n, I_m, model, outputs, resolution, sampling, progres
     workers = _check_workers(workers, client)
     cache = None if cache_dir is None else keyed("cache_dir", SceneCache, _check_path("cache_dir", cache_dir))
     materials = {im: as_material(model=model, I_m=im) for im in im_vals}
-    return _Arguments(s_vals, theta_vals, im_vals, n_vals, outputs, res, smp, cache, workers, materials)
+    return _Arguments(s_vals, theta_vals, im_vals, n_vals, outputs, res, smp, cache, workers, materials, force)
 
 
 # ---------------------------------------------------------------------------
@@ -388,8 +434,11 @@ def sweep(
     workers: int | None = None,
     on_failure: str = "raise",
     retry_failed: bool = False,
+    rheology=None,
+    U=None,
+    H=None,
 ):
-    """Requested outputs over the grid s × θ_S (degrees) × n × I_m, as an ``xarray.Dataset``.
+    """Requested outputs over the grid s × θ_S (degrees) × n × I_m (× U), as an ``xarray.Dataset``.
 
     Parameters
     ----------
@@ -404,7 +453,9 @@ def sweep(
     outputs : str or sequence of str
         ⊂ {"ridge_height" (+ ridge_height_error), "tip_angle", "profile" (free surface:
         profile_X, profile_x, profile_y over profile_point), "beta" (+ beta_error),
-        "beta_linear", "beta_hat_inf", "ridge_height_linear"}.
+        "beta_linear", "beta_hat_inf", "ridge_height_linear", "dissipation" (D(U) [W/m],
+        with delta_cos = cos θ_eq − cos θ, its error and the loss tangent at the ridge's
+        frequency, over a U dimension: `softridge.dissipation_force`)}.
     resolution : str or Resolution
         Mesh preset of every static solve.
     sampling : str or Sampling, optional
@@ -429,11 +480,19 @@ def sweep(
         but not cached.
     retry_failed : bool
         Solve again the scenes whose failure is cached.
+    rheology : Rheology, optional
+        For "dissipation": `softridge.ChassetThirion`, `softridge.Prony` (its G with s and
+        H fixes γ_s = sGH).
+    U : float or sequence of float, optional
+        For "dissipation": contact-line speeds [m/s] (no repeated values).
+    H : float, optional
+        For "dissipation": the layer thickness [m].
 
     Returns
     -------
     xarray.Dataset
-        Dimensions s, theta_s, then I_m (model="gent" only) and n (when given);
+        Dimensions s, theta_s, then I_m (model="gent" only), n (when given) and U (for
+        "dissipation");
         ``converged`` (int8) is 0 where a scene failed; ``attrs`` count the scenes solved,
         taken from the cache and failed, and hold the failures as JSON.
 
@@ -466,7 +525,7 @@ def sweep(
                          "importing the main script (call softridge.sweep under `if __name__ == \"__main__\":`)")
     try:
         a = _arguments(s, theta_s, n, I_m, model, outputs, resolution, sampling, progress, client, cache_dir,
-                       workers, on_failure, retry_failed)
+                       workers, on_failure, retry_failed, rheology, U, H)
     except _Invalid as err:
         raise ValueError(str(err)) from None
     s_vals, theta_vals, im_vals, n_vals, outputs = a.s, a.theta_s, a.I_m, a.n, a.outputs
@@ -474,13 +533,15 @@ def sweep(
 
     static = tuple(o for o in outputs if o in STATIC_OUTPUTS)
     ns = n_vals if "beta" in outputs else ()
+    force = a.force
+    speeds = () if force is None else force[1]
     chains = []  # one per (θ_S, I_m): its tasks in increasing s
-    if static or ns:
+    if static or ns or force:
         for th in theta_vals:
             for im in im_vals:
                 chains.append([SceneTask(Scene(sv, th, materials[im]), res, static, ns,
-                                         smp if ns else None, str(cache.root) if cache else None, __version__,
-                                         bool(retry_failed))
+                                         smp if ns or force else None, str(cache.root) if cache else None,
+                                         __version__, bool(retry_failed), force)
                                for sv in sorted(s_vals)])
     results, stats = _run(chains, cache, workers, client, progress, on_failure)
 
@@ -491,6 +552,8 @@ def sweep(
         coords["I_m"] = list(im_vals)
     if n_vals:
         coords["n"] = list(n_vals)
+    if speeds:
+        coords["U"] = list(speeds)
     shape = tuple(len(coords[d]) for d in dims)
     data = {}
 
@@ -507,6 +570,7 @@ def sweep(
         converged = np.zeros(shape, np.int8)
         cols = {k: grid() for k in ("ridge_height", "ridge_height_error", "tip_angle", "solve_time")}
         beta_vals, beta_errs = grid((len(ns),)), grid((len(ns),))
+        diss = {k: grid((len(speeds),)) for k in ("dissipation", "delta_cos", "delta_cos_error", "loss_tangent")}
         prof = {k: grid((PROFILE_POINTS,)) for k in "Xxy"}
         for task, r in results.items():
             i = index(task)
@@ -522,6 +586,9 @@ def sweep(
                     prof[k][i] = r.outputs[f"profile[{PROFILE_POINTS}]"][k]
             for j, nv in enumerate(ns):
                 beta_vals[i + (j,)], beta_errs[i + (j,)] = r.outputs[_beta_key(smp, nv)]
+            for j, u in enumerate(speeds):
+                for k, v in zip(diss, r.outputs[_dissipation_key(smp, force, u)], strict=True):
+                    diss[k][i + (j,)] = v
         data["converged"] = (dims, converged)
         wanted = [k for k in ("ridge_height", "tip_angle") if k in static] or ["ridge_height"]
         if "ridge_height" in wanted:
@@ -531,6 +598,8 @@ def sweep(
         if ns:
             data["beta"] = (dims + ["n"], beta_vals)
             data["beta_error"] = (dims + ["n"], beta_errs)
+        for k, v in diss.items() if speeds else ():
+            data[k] = (dims + ["U"], v)
         if "profile" in static:
             for k in "Xxy":
                 data[f"profile_{k}"] = (dims + ["profile_point"], prof[k])
@@ -548,7 +617,9 @@ def sweep(
     ds.attrs.update(
         model=model,
         resolution=res.name,
-        sampling=json.dumps(dataclasses.asdict(smp)) if ns else "",
+        sampling=json.dumps(dataclasses.asdict(smp)) if ns or force else "",
+        rheology=repr(force[0]) if force else "",
+        H=force[2] if force else float("nan"),
         softridge_version=__version__,
         scenes=sum(len(c) for c in chains),
         solved=stats["solved"],

@@ -71,6 +71,46 @@ def test_rerun_comes_from_the_cache_and_a_new_n_reuses_the_solutions(cached):
     assert np.all(np.isfinite(more.beta.values)) and np.all(more.beta.values > 0)
 
 
+def test_dissipation_over_a_speed_dimension_from_the_stored_solutions(cached):
+    """D(U) of a Prony rheology: a U dimension, no new static solve, the values of
+    dissipation_force on the same solutions, and a new speed computes only that speed."""
+    import jax.numpy as jnp
+
+    root, _ = cached
+    rheology = softridge.Prony(jnp.array([3000.0, 1000.0, 300.0]), jnp.array([1e-4, 1e-2, 1.0]), 1000.0)
+    U, H = [1e-6, 1e-5, 1e-4], 1e-4
+    kw = dict(outputs="dissipation", rheology=rheology, H=H, resolution="coarse", cache_dir=root, workers=1,
+              progress=False)
+    ds = softridge.sweep(S, THETA, U=U, **kw)
+    assert ds.attrs["solved"] == 0 and ds.dissipation.dims == ("s", "theta_s", "U")
+    for s in (S[0], S[-1]):
+        sol = softridge.cached_solution(s, THETA, resolution="coarse", cache_dir=root)
+        fv = softridge.dissipation_force(sol.scene, rheology, U, H=H, solution=sol)
+        # measured: equal to 3e-14 (the same computation, the speeds in another batch)
+        np.testing.assert_allclose(ds.dissipation.sel(s=s, theta_s=THETA).values, fv.dissipation, rtol=1e-12)
+        np.testing.assert_allclose(ds.delta_cos.sel(s=s, theta_s=THETA).values, fv.delta_cos, rtol=1e-12)
+        np.testing.assert_allclose(ds.loss_tangent.sel(s=s, theta_s=THETA).values, fv.loss_tangent, rtol=1e-12)
+    more = softridge.sweep(S, THETA, U=U + [1e-3], **kw)
+    assert more.attrs["solved"] == 0
+    np.testing.assert_array_equal(more.dissipation.sel(U=U).values, ds.dissipation.values)  # from the cache
+    assert np.all(np.diff(more.dissipation.values, axis=-1) > 0)  # D grows with U
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(U=[-1.0]), r"^U \(contact-line speed\) must be finite and > 0"),
+    (dict(U=[1e-6, 1e-6]), r"^U has repeated values"),
+    (dict(H=0.0), r"^H \(the layer thickness, m\) must be a finite number > 0"),
+    (dict(rheology=None), r"^output 'dissipation' needs rheology="),
+    (dict(outputs="ridge_height"), r"^rheology, U and H apply only to the output 'dissipation'"),
+])
+def test_bad_dissipation_input_is_refused_before_any_compute(kwargs, match, monkeypatch):
+    monkeypatch.setattr(ridge_module, "solve_ridge", lambda *a, **k: pytest.fail("solved before refusing"))
+    kw = dict(outputs="dissipation", rheology=softridge.ChassetThirion(0.5, 1e-2, 1e3), U=[1e-6], H=1e-4,
+              progress=False, workers=1) | kwargs
+    with pytest.raises(ValueError, match=match):
+        softridge.sweep([1.0], THETA, **kw)
+
+
 def test_ridge_height_alone_never_builds_the_dissipation_sampling(monkeypatch):
     beta_module = importlib.import_module("softridge.beta")  # the package's `beta` is the function
 

@@ -186,6 +186,35 @@ def main() -> str:
             lines.append(f"| {state} | {x['import_s']:.2f} | {x['compiles']} | {x['compile_s']:.2f} | "
                          f"{x['cache_hits']} | {x['solve_s']:.2f} | {x['cli_median_s']:.2f} |")
         lines.append("")
+    tipd = _load("tip.json")
+    if tipd:
+        sc, tg = tipd["scene"], tipd["targets"]
+        lines += ["## The tip law as R → 0 (Fig. asymptotics, eq. (34))", "",
+                  f"θ_S = {sc['theta_s']:g}°, s = {sc['s']:g}, {sc['model']}, Φ = {sc['Phi']:g}: ε/ε_asym "
+                  f"({tipd['estimator']}) against R from the smallest resolved R to 1e-2 γ_s/G, fitted by "
+                  "A (1 + c R^κ); uncertainty of A: " + tipd["uncertainty"] + ". Targets: |A − 1| ≤ "
+                  f"{tg['A']:g}, the innermost decade's exponent within {tg['exponent']:g} of −(1 + n), the "
+                  f"angular profile at the smallest R within {tg['angular']:g} (angles next to the line "
+                  "sampling's first interval excluded).", "",
+                  "| tip element [γ_s/G] | refinements | DOFs | n | A | exponent (expected) | angular deviation |",
+                  "|---|---|---|---|---|---|---|"]
+        for r in tipd["rows"]:
+            if not r.get("n"):
+                lines.append(f"| {r['tip_fraction']:g} | {r['refinements']} | — | — | refused: "
+                             f"SolverError, load reached {r.get('load_reached', float('nan')):.3g} | | |")
+                continue
+            for n, x in r["n"].items():
+                f = x["fit"]
+                lines.append(f"| {r['tip_fraction']:g} | {r['refinements']} | {r['dofs']} | {n} | "
+                             f"{f['A']:.3f} ± {f['A_uncertainty']:.3f} | {x['exponent_inner_decade']:.3f} "
+                             f"({x['expected_exponent']:.2f}) | {x['angular']['ratio_deviation_max_valid']:.2f} |")
+        for n, lad in tipd["ring_ladder"].items():
+            if lad:
+                lines += ["", f"n = {n}: the limit A over 1, 2, 3 ring refinements, "
+                          + ", ".join(f"{a:.3f}" for a in lad["A_h"])
+                          + f"; extrapolated A_0 = {lad['A_0']:.3f} ± {lad['uncertainty']:.3f} (observed order "
+                          f"{lad['order']:.1f})."]
+        lines += ["", "![tip_convergence.png](results/tip_convergence.png)", ""]
     grad = _load("gradients.json")
     if grad:
         lines += ["## Gradients", "", "| scene | β [s] | value and grad [s] | ratio |", "|---|---|---|---|"]

@@ -789,3 +789,45 @@ def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="defaul
         dissipation_density=-pref * np.asarray(eps),
         n=float(kernel.n),
     )
+
+
+def fields_from_metric(X, C, Cinv, n, s, gamma_ratio):
+    """α, D𝒲/Dt and ε on one full line, from a metric given at its samples.
+
+    The steps of `dissipation_fields` (metric linear between samples, exact kernel
+    weights of the memory integral, centred differences), for a metric that need not
+    come from a solved ridge — e.g. the exact fold map
+    (`softridge.asymptotics.fold_map_metric`), which isolates the error of the line
+    quadrature (`softridge.tip.fold_map_line_ratio`).
+
+    Parameters
+    ----------
+    X : array (P,)
+        Increasing reference abscissae of the whole line, units of H.
+    C, Cinv : array (P, 2, 2)
+        𝒢_ij = C_ij and 𝒢^{ij} = (C⁻¹)^{ij} at the samples.
+    n : float or PowerLaw
+        Chasset–Thirion exponent in [0, 1).
+    s : float
+        γ_s/(GH).
+    gamma_ratio : float
+        γ/γ_s.
+
+    Returns
+    -------
+    alpha, stored_energy_rate, dissipation_density : ndarray (P,)
+        In the units of α (eq. (26) (alpha_def)), as the fields of `DissipationFields`.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> X = np.linspace(-1.0, 1.0, 21)
+    >>> I = np.broadcast_to(np.eye(2), (21, 2, 2))
+    >>> [float(np.abs(f).max()) for f in fields_from_metric(X, I, I, 0.5, 1.0, 1.0)]  # at rest: no power
+    [0.0, 0.0, 0.0]
+    """
+    kernel = as_kernel(n, allow_zero=True)
+    alpha, work, eps = _fields_on_line(jnp.asarray(X, dtype=float), jnp.asarray(C, dtype=float),
+                                       jnp.asarray(Cinv, dtype=float), kernel)
+    pref = float(kernel.prefactor(s, gamma_ratio))
+    return pref * np.asarray(alpha), pref * np.asarray(work), -pref * np.asarray(eps)

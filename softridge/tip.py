@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 
 import numpy as np
 
-from .asymptotics import check_inputs, epsilon_asymptotic
-from .checks import validate_n
-from .dissipation import DEPTH_RANGE, dissipation_fields
+from .angles import surface_energy_ratio
+from .asymptotics import check_inputs, epsilon_asymptotic, fold_map_metric
+from .checks import is_finite_real, validate_n
+from .dissipation import DEPTH_RANGE, dissipation_fields, fields_from_metric, get_sampling
 from .solution import RidgeSolution
 
 
@@ -117,3 +119,186 @@ def compare_tip(solution, n, R=None, Phi: float = -2.0, sampling="default", cach
     ref = np.asarray(epsilon_asymptotic(R, Phi, theta, n, s))
     exponent = float(np.polyfit(np.log(R), np.log(np.abs(eps)), 1)[0]) if R.size > 1 else float("nan")
     return TipComparison(R, Phi, eps, ref, eps / ref, exponent, -(1.0 + n), n)
+
+
+@dataclasses.dataclass(frozen=True)
+class TipPolarSamples:
+    """Numerical ε on a polar grid (R, Φ) about the tip, against eq. (34).
+
+    Parameters
+    ----------
+    R : ndarray (nR,)
+        Reference distances to the tip, units of H.
+    Phi : ndarray (nΦ,)
+        Reference polar angles in (−π, 0), radians: X = R cos Φ, depth 1 − Y = −R sin Φ
+        (Φ < −π/2 lies at X < 0, the side the contact line has passed).
+    epsilon : ndarray (nR, nΦ)
+        Numerical ε (units of α, eq. (26) (alpha_def)); with ``window`` > 1, the
+        window-mean ratio times eq. (34) at (R, Φ).
+    epsilon_asymptotic : ndarray (nR, nΦ)
+        Eq. (34) at (R, Φ), same units.
+    ratio : ndarray (nR, nΦ)
+        epsilon / epsilon_asymptotic.
+    n : float
+        The Chasset–Thirion exponent.
+    window : float
+        The geometric width of the R window averaged over (1: point values).
+    """
+
+    R: np.ndarray
+    Phi: np.ndarray
+    epsilon: np.ndarray
+    epsilon_asymptotic: np.ndarray
+    ratio: np.ndarray
+    n: float
+    window: float
+
+
+LINES_PER_CALL = 48  # depth lines per dissipation_fields call (memory: a P×P weight matrix per line)
+
+
+def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, per_window: int = 16,
+                  cache=None) -> TipPolarSamples:
+    """ε sampled on a polar grid about the tip, optionally averaged over a window in ln R.
+
+    Each point (R, Φ) is taken as in `compare_tip` (ε on the line at depth −R sin Φ,
+    interpolated in X at R cos Φ, on the mirrored half line for Φ < −π/2). On the
+    self-similar tip rings of a graded mesh the discrete ε·R^{1+n} is log-periodic in R
+    with the ring ratio as period (the element edges put kinks into the recovered
+    metric, which the memory integral of order n turns into spikes of ε near them); with
+    ``window`` = the ring ratio, the ratio to eq. (34) is averaged over one period
+    (midpoint rule in ln R, ``per_window`` points in [R/√window, R·√window]), which
+    removes that oscillation and leaves the smooth dependence on R.
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+    n : float
+        Chasset–Thirion exponent in (0, 1).
+    R : array
+        Reference distances to the tip in units of H, 1-D; every point sampled (the
+        window included) must lie in [4 tip elements, 0.5 H].
+    Phi : array
+        Reference polar angles in (−π, 0), 1-D.
+    sampling : str or Sampling
+        Points per line (`softridge.dissipation.dissipation_fields`).
+    window : float
+        Geometric width of the R window (≥ 1; 1: point values).
+    per_window : int
+        Points per window (≥ 1; ignored for ``window`` = 1).
+    cache : SolverCache, optional
+
+    Returns
+    -------
+    TipPolarSamples
+
+    Raises
+    ------
+    TypeError
+        For a non-solution.
+    ValueError
+        For n out of range, R or Φ not non-empty 1-D arrays in range, a sampled point
+        outside [4 tip elements, 0.5 H] or closer to the surface than 1e-12 H, or a
+        window < 1.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> pol = epsilon_polar(sol, 0.5, R=[1e-4], Phi=np.linspace(-3.0, -0.2, 15), window=2.0)  # doctest: +SKIP
+    >>> pol.ratio.shape                                                                    # doctest: +SKIP
+    (1, 15)
+    """
+    if not isinstance(solution, RidgeSolution):
+        raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
+    n = validate_n(n)
+    check_inputs(R=(R, 0.0, math.inf, "()"))
+    check_inputs(Phi=(Phi, -math.pi, 0.0, "()"))
+    R = np.atleast_1d(np.asarray(R, float))
+    Phi = np.atleast_1d(np.asarray(Phi, float))
+    for name, v in (("R", R), ("Phi", Phi)):
+        if v.ndim != 1 or v.size == 0:
+            raise ValueError(f"{name} must be a number or a non-empty 1-D array, got shape {v.shape}")
+    if not (is_finite_real(window) and window >= 1.0):
+        raise ValueError(f"window must be a real number ≥ 1, got {window!r}")
+    if isinstance(per_window, bool) or not isinstance(per_window, numbers.Integral) or per_window < 1:
+        raise ValueError(f"per_window must be an integer ≥ 1, got {per_window!r}")
+    m = 1 if window == 1.0 else int(per_window)
+    offsets = window ** ((np.arange(m) + 0.5) / m - 0.5)  # midpoint rule in ln R over the window
+    Rk = R[:, None] * offsets[None, :]  # (nR, m)
+    tip = solution.mesh.min_tip_element_size()
+    if Rk.min() < 4.0 * tip or Rk.max() > 0.5:
+        raise ValueError(f"the sampled R must lie in [4 tip elements, 0.5 H] = [{4 * tip:.2e}, 0.5], "
+                         f"got {Rk.min():.2e} … {Rk.max():.2e}")
+    depths = -Rk[..., None] * np.sin(Phi)  # (nR, m, nΦ)
+    if depths.min() < DEPTH_RANGE[0]:
+        raise ValueError(f"the sample lines' depth R·|sin Phi| must be ≥ {DEPTH_RANGE[0]:g} H")
+    X = Rk[..., None] * np.cos(Phi)
+    flat_d, flat_x = depths.ravel(), X.ravel()
+    eps = np.empty(flat_d.size)
+    # fixed-size chunks of lines: one compilation, bounded memory
+    for start in range(0, flat_d.size, LINES_PER_CALL):
+        d = flat_d[start:start + LINES_PER_CALL]
+        k = d.size
+        padded = np.concatenate([d, np.full(LINES_PER_CALL - k, d[-1])])
+        fields = dissipation_fields(solution, n, depths=padded, sampling=sampling, cache=cache)
+        eps[start:start + k] = [np.interp(x, fields.X[i], fields.dissipation_density[i])
+                                for i, x in enumerate(flat_x[start:start + k])]
+    eps = eps.reshape(depths.shape)
+    s, theta = solution.s, solution.theta_s
+    ref_k = np.asarray(epsilon_asymptotic(Rk[..., None], Phi, theta, n, s))
+    ratio = np.mean(eps / ref_k, axis=1)  # (nR, nΦ)
+    ref = np.asarray(epsilon_asymptotic(R[:, None], Phi, theta, n, s))
+    return TipPolarSamples(R, Phi, ratio * ref, ref, ratio, n, float(window))
+
+
+def fold_map_line_ratio(R, Phi, theta_s, n, width, sampling="default") -> np.ndarray:
+    """The line quadrature of `dissipation_fields` applied to the exact fold map, over eq. (34).
+
+    The metric of the fold map (`softridge.asymptotics.fold_map_metric`) is sampled at
+    the very points `line_sampling` places on a line of depth −R sin Φ (X = 0 and
+    ``points`` values geometric from depth/8 to ``width``, mirrored), and ε is formed by
+    the same steps (linear metric between samples, exact kernel weights, centred
+    differences of S); its ratio to eq. (34) at (R cos Φ, −R sin Φ) is the error of the
+    sampling alone, without the finite-element error of a solved ridge. The fold map
+    is homogeneous, so the ratio depends on R only through R/width.
+
+    Parameters
+    ----------
+    R : array
+        Distances to the tip, units of H, 1-D.
+    Phi : float
+        Reference polar angle in (−π, 0).
+    theta_s : float
+        θ_S in degrees.
+    n : float
+        Chasset–Thirion exponent in (0, 1).
+    width : float
+        The half-line length W (a solved ridge's ``mesh.width``).
+    sampling : str or Sampling
+
+    Returns
+    -------
+    ndarray
+        ε_quadrature / ε_asym at each R.
+
+    Example
+    -------
+    >>> r = fold_map_line_ratio([1e-4], -2.0, 120.0, 0.5, 20.0)
+    >>> bool(abs(r[0] - 1.0) < 0.05)
+    True
+    """
+    n = validate_n(n)
+    smp = get_sampling(sampling)
+    R = np.atleast_1d(np.asarray(R, float))
+    out = np.empty(R.size)
+    j = np.arange(smp.points) / (smp.points - 1)
+    for i, r in enumerate(R):
+        d = -r * math.sin(Phi)
+        half = np.concatenate([[0.0], d / 8.0 * (width / (d / 8.0)) ** j])  # as `line_sampling`
+        x = np.concatenate([-half[:0:-1], half])
+        C, Cinv = fold_map_metric(x, -d, theta_s)
+        # s = 1, γ/γ_s = 1 in both: the ratio does not depend on them
+        eps = fields_from_metric(x, C, Cinv, n, 1.0, 1.0)[2]
+        out[i] = np.interp(r * math.cos(Phi), x, eps) / float(
+            epsilon_asymptotic(r, Phi, theta_s, n, 1.0) * surface_energy_ratio(theta_s))
+    return out

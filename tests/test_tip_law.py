@@ -1,0 +1,73 @@
+"""The tip law of Fig. asymptotics (eq. (34)) on a coarse ridge: exponent and R → 0 limit.
+
+The cheap part of benchmarks/bench_tip.py (which has the three tip resolutions, the
+ring ladder and n = 0.25, 0.5, 0.75): one coarse solve with its tip element at
+1e-5 γ_s/G, ε/ε_asym at Φ = −2 averaged over one ring ratio in R.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import curve_fit
+
+import softridge
+from softridge import tip
+from softridge.resolution import Resolution
+
+S, THETA, PHI, N = 1.0, 120.0, -2.0, 0.5
+
+
+@pytest.fixture(scope="module")
+def coarse_tip():
+    res = Resolution("tip1e-5r1", 2, 2.0, 1.5, 16.0, 1, tip_fraction=1e-5)
+    sol = softridge.solve_ridge(S, THETA, resolution=res)
+    h = sol.mesh.min_tip_element_size()
+    R = np.geomspace(4.0 * h * math.sqrt(2.0) * 1.0001, 1e-2, 15)  # 2 per octave, window ≥ 4 tip elements
+    return sol, R, tip.epsilon_polar(sol, N, R, [PHI], window=2.0, per_window=8)
+
+
+def test_inner_decade_exponent(coarse_tip):
+    _, R, pol = coarse_tip
+    decade = R <= 10.0 * R[0] * 1.0001
+    slope = np.polyfit(np.log(R[decade]), np.log(pol.epsilon[decade, 0]), 1)[0]
+    # measured: −1.5156 (1 refinement; −1.5 expected)
+    assert slope == pytest.approx(-(1.0 + N), abs=0.04)
+
+
+def test_two_term_limit(coarse_tip):
+    _, R, pol = coarse_tip
+    law = lambda r, A, c, k: A * (1.0 + c * r**k)  # noqa: E731
+    p, cov = curve_fit(law, R / S, pol.ratio[:, 0], p0=(1.0, -1.0, 0.5),
+                       bounds=([0.0, -np.inf, 0.02], [np.inf, np.inf, 3.0]), maxfev=20000)
+    # measured: A = 0.936 ± 0.015 at 1 refinement: the discrete limit A_h sits below 1 by
+    # the ring resolution (0.96–0.97 at 2 refinements), and the ratio rises towards it
+    assert 0.89 < p[0] < 0.99
+    assert p[1] < 0.0
+    assert np.all(pol.ratio[:, 0] < 1.0)
+
+
+def test_point_values_oscillate_around_the_window_mean(coarse_tip):
+    sol, R, pol = coarse_tip
+    pts = tip.epsilon_polar(sol, N, R[:4], [PHI])
+    assert pts.window == 1.0 and pol.window == 2.0
+    # the rings' log-periodic oscillation of the point values (measured up to ±20 %)
+    assert np.max(np.abs(pts.ratio[:, 0] / pol.ratio[:4, 0] - 1.0)) < 0.35
+
+
+def test_epsilon_polar_rejects_points_inside_the_tip_elements(coarse_tip):
+    sol, R, _ = coarse_tip
+    with pytest.raises(ValueError, match="4 tip elements"):
+        tip.epsilon_polar(sol, N, [R[0] / 2.0], [PHI])
+    with pytest.raises(ValueError, match="window"):
+        tip.epsilon_polar(sol, N, R[:1], [PHI], window=0.5)
+    with pytest.raises(ValueError, match="Phi"):
+        tip.epsilon_polar(sol, N, R[:1], [0.5])
+
+
+def test_fold_map_line_quadrature():
+    # the line quadrature alone, on the exact fold map: 0.2–0.4 % at Φ = −2 (default sampling)
+    r = tip.fold_map_line_ratio([1e-6, 1e-4, 1e-2], PHI, THETA, N, 20.0)
+    assert np.all(np.abs(r - 1.0) < 0.006)
+    # and its known defect: just outside the first interval |X| < depth/8 (+70 % measured)
+    assert tip.fold_map_line_ratio([1e-5], -1.702, THETA, N, 20.0)[0] > 1.3

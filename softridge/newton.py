@@ -31,6 +31,12 @@ class NewtonOptions:
     step_tol : float
         Converged also needs the last step ‖Δz‖∞ ≤ step_tol · (1 + ‖z‖∞), or a residual
         that stopped halving below the tolerance.
+    floor_band : float
+        A residual above the tolerance but within ``floor_band`` tolerances is accepted as
+        the round-off floor when the last ``floor_iterations`` steps were all below
+        step_tol and did not halve it (very fine tip meshes: the message says so).
+    floor_iterations : int
+        How many round-off steps show the floor.
     armijo : float
         Sufficient-decrease constant of the line search on ½‖r‖².
     min_step_length : float
@@ -51,6 +57,8 @@ class NewtonOptions:
     max_iterations: int = 25
     rtol: float = 1e-10  # ‖r‖₂ ≤ rtol · force scale
     step_tol: float = 1e-9  # ‖Δz‖∞ ≤ step_tol · (1 + ‖z‖∞)
+    floor_band: float = 100.0
+    floor_iterations: int = 3
     armijo: float = 1e-4
     min_step_length: float = 2.0**-12
     reuse_factorization: bool = True
@@ -217,6 +225,19 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
         if rnorm <= tol and (small_step or stagnated):
             st.converged = True
             st.message = "converged"
+            return z, st, factor
+        # Above the tolerance, at the residual's round-off floor: in tip elements far below
+        # the default size the surface forces of size s cancel with a round-off error that
+        # grows as the elements shrink (~5e-12 at 1e-6 γ_s/G against a tolerance of 2e-12).
+        # There the Newton steps are round-off too and no longer reduce the residual.
+        k = options.floor_iterations
+        recent = st.residual_history[-(k + 1):]
+        if (rnorm <= options.floor_band * tol and len(st.step_history) >= k and len(recent) == k + 1
+                and max(st.step_history[-k:]) <= options.step_tol * (1.0 + np.abs(z).max())
+                and min(recent[1:]) > 0.5 * recent[0]):
+            st.converged = True
+            st.message = (f"converged at the residual's round-off floor (‖r‖ = {rnorm:.2e}, tolerance {tol:.2e}; "
+                          f"the last {k} steps ≤ {max(st.step_history[-k:]):.1e} did not reduce it)")
             return z, st, factor
         if it == options.max_iterations:
             st.message = f"no convergence in {options.max_iterations} Newton iterations"

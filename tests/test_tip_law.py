@@ -71,3 +71,41 @@ def test_fold_map_line_quadrature():
     assert np.all(np.abs(r - 1.0) < 0.006)
     # and its known defect: just outside the first interval |X| < depth/8 (+70 % measured)
     assert tip.fold_map_line_ratio([1e-5], -1.702, THETA, N, 20.0)[0] > 1.3
+
+
+# ---------------------------------------------------------------------------- the round-off floor
+def _noisy_problem(noise):
+    """r(z) = z − 2 with a deterministic noise of size ``noise``: a floor no step can pass."""
+    import scipy.sparse as sp
+
+    from softridge.newton import NewtonProblem
+
+    rng = np.random.default_rng(0)
+    return NewtonProblem(residual=lambda z: z - 2.0 + noise * rng.standard_normal(z.shape),
+                         hessian=lambda z: sp.identity(z.size, format="csr"), hvp=lambda z, v: v,
+                         admissible=lambda z: True, force_scale=1.0)
+
+
+def test_newton_accepts_the_round_off_floor_and_only_that():
+    from softridge.newton import NewtonOptions, newton
+
+    z0 = np.zeros(4)
+    opts = NewtonOptions(rtol=1e-12, backend="superlu")
+    # the noise sits 10× above the tolerance: round-off steps (1e-11) that do not reduce it
+    z, st, _ = newton(_noisy_problem(1e-11), z0, opts)
+    assert st.converged and "round-off floor" in st.message and np.abs(z - 2.0).max() < 1e-10
+    # 1e4 tolerances above: not a floor the band accepts (a real stall is never called converged)
+    z, st, _ = newton(_noisy_problem(1e-8), z0, opts)
+    assert not st.converged and "round-off" not in st.message  # measured: the line search gives up
+
+
+def test_a_tip_element_of_1e_6_converges():
+    """The scene refused before the floor rule (the continuation halved the load down to 0.0117):
+    h_r as on the 1e-5 tip within the coarse level's error, the Neumann angle at the tip."""
+    res = Resolution("tip1e-6r1", 2, 2.0, 1.5, 16.0, 1, tip_fraction=1e-6)
+    sol = softridge.solve_ridge(S, THETA, resolution=res)
+    ref = softridge.solve_ridge(S, THETA, resolution=Resolution("tip1e-5r1", 2, 2.0, 1.5, 16.0, 1, tip_fraction=1e-5))
+    assert sol.converged and sol.mesh.min_tip_element_size() < 2e-6
+    # measured: h_r 0.1651091 (1e-5 tip: see ref), tip angle 120.00004°
+    assert abs(sol.ridge_height - ref.ridge_height) <= ref.error_estimate
+    assert abs(sol.tip_angle - THETA) < 1e-3

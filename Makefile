@@ -13,18 +13,36 @@ $(BIN)/softridge: pyproject.toml
 run: $(BIN)/softridge
 	$(BIN)/softridge ridge --s 1 --theta 120 --out out/ridge
 
-test: $(BIN)/softridge
+# Everything CI checks: lint; the tests (every example executed as a notebook); the
+# documentation site, which shows those executed notebooks instead of running the examples
+# again; then the site opened in headless Chromium (tests/test_docs.py).
+test: lint browser
+	$(BIN)/python -m pytest -q --ignore=tests/test_docs.py
+	$(MAKE) --no-print-directory docs
+	$(BIN)/python -m pytest -q tests/test_docs.py
+
+.PHONY: lint
+lint: $(BIN)/softridge
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest -q
+
+# Debian's Chromium for the browser checks of tests/test_docs.py: installed where the machine
+# allows it (root with apt-get, as on CI); elsewhere those checks are skipped.
+.PHONY: browser
+browser:
+	@command -v chromium >/dev/null || { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null \
+		&& apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; } \
+		|| echo "make: chromium not found and not installable here: tests/test_docs.py skips its browser checks"
 
 bench: $(BIN)/softridge
 	$(BIN)/python benchmarks/bench_ridge.py
+	$(BIN)/python benchmarks/bench_cold.py
 	$(BIN)/python benchmarks/bench_linear.py
 	$(BIN)/python benchmarks/bench_beta.py
 	$(BIN)/python benchmarks/bench_gradients.py
 	$(BIN)/python benchmarks/bench_convergence.py
 	$(BIN)/python benchmarks/bench_stability.py
 	$(BIN)/python benchmarks/bench_sweep.py
+	$(BIN)/python benchmarks/bench_tip.py
 	$(BIN)/python benchmarks/summary.py
 
 # The documentation site (docs/README.md): Sphinx + myst-nb, every example executed as a

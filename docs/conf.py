@@ -30,8 +30,9 @@ if _jax_cache.strip().lower() not in compilation.OFF:
     os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_ENTRY_SIZE_BYTES", "-1")
 os.environ.setdefault("JAX_PLATFORMS", "cpu")  # the examples are CPU examples; no probing for accelerators
 # Every kernel starts in one folder inside the build (an IPython startup file, below), as the
-# examples do when `softridge figures` runs them side by side: they write out/<example>/ there
-# and share the solutions in out/cache, so a scene solved by one example is read by the next.
+# examples do when `softridge figures` runs them side by side: they share the solutions in
+# out/cache there, so a scene solved by one example is read by the next. (In a notebook an
+# example shows its figures inline and saves none; run as a script it writes out/<example>/.)
 RUN_DIR = BUILD / "gallery_run"
 RUN_DIR.mkdir(parents=True, exist_ok=True)
 os.environ["SOFTRIDGE_DOCS_RUN_DIR"] = str(RUN_DIR)
@@ -77,17 +78,22 @@ exclude_patterns = [
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist", "attrs_inline", "html_image"]
 myst_heading_anchors = 3
 nb_custom_formats = {".py": ["softridge_docs.read_example", {}]}  # jupytext percent files
-# "force": every build executes every example against the softridge it documents (what CI
-# checks). While editing the text, `-D nb_execution_mode=cache` re-executes only the examples
-# whose code changed (outputs kept in docs/_build/.jupyter_cache; stale if softridge changed),
-# and `-D nb_execution_mode=off` shows them without outputs.
+# "force": every example is executed against the softridge it documents, unless
+# tests/test_notebooks.py has just done so (`make test` runs it first): its executed
+# notebook, stored with a key of the example's and softridge's sources
+# (executed_notebooks.execution_key), is then excluded from execution below and shown as it
+# is. `-D nb_execution_mode=off` shows the examples without outputs.
 nb_execution_mode = "force"
 nb_execution_in_temp = True  # never the examples/ folder (the kernels then move to RUN_DIR, above)
 nb_execution_timeout = 600  # seconds per cell
 nb_execution_show_tb = True
 nb_merge_streams = True
 def _why_not_executed(script: str) -> list[str]:
-    """Why an example cannot be executed here as a notebook (empty: it is executed)."""
+    """Why an example cannot be executed here as a notebook (empty: it is executed).
+
+    Every example of examples/ is a notebook with a quick mode (tests/test_notebooks.py runs
+    each one in a kernel), so this list is empty: it guards against a new example that
+    is not."""
     reasons = []
     if "quick_default" not in script:
         reasons.append("it has no quick mode (`softridge.figures.quick_default`), so it would run at full resolution")
@@ -99,7 +105,12 @@ def _why_not_executed(script: str) -> list[str]:
 # shown in the gallery, not executed (listed on the gallery page with the reasons)
 softridge_unexecuted = {p.stem: r for p in sorted((ROOT / "examples").glob("*.py"))
                         if (r := _why_not_executed(p.read_text(encoding="utf-8")))}
-nb_execution_excludepatterns = [f"gallery/{stem}.py" for stem in softridge_unexecuted]
+# executed by tests/test_notebooks.py against the same sources: shown, not run again
+from executed_notebooks import executed  # noqa: E402
+
+softridge_preexecuted = sorted(p.stem for p in (ROOT / "examples").glob("*.py")
+                               if p.stem not in softridge_unexecuted and executed(p.read_text(encoding="utf-8")))
+nb_execution_excludepatterns = [f"gallery/{stem}.py" for stem in (*softridge_unexecuted, *softridge_preexecuted)]
 
 # ---------------------------------------------------------------- API reference
 default_role = "py:obj"  # `Scene` in a docstring links to it (as in NumPy's and SciPy's docs)

@@ -14,7 +14,7 @@
 # %% [markdown]
 # # Fig. profiles — free-surface profiles from thick to thin layers
 #
-# Static ridges (Neo-Hookean, eq. W_Neo_Hookean; θ_S = 120°, γ/γ_s = 1) for a range of
+# Static ridges (Neo-Hookean, eq. (2); θ_S = 120°, γ/γ_s = 1) for a range of
 # s = γ_s/(GH), coloured by s (colour bar, log scale):
 #
 # * **(a)** in units of the layer thickness H: for thick layers (small s) the ridge is a
@@ -23,7 +23,9 @@
 #   profiles collapse on one shape — h_r, not H, is the length scale there.
 #
 # The full mode reaches s = 1e4; a scene that does not converge would be recorded as a
-# failure by the sweep and left out.
+# failure by the sweep and left out. Run top to bottom in Jupyter (the figure appears
+# inline), or as a script (`python examples/fig_profiles.py --help`), which writes
+# `profiles.png`, `.pdf` and `.json`.
 
 # %%
 from __future__ import annotations
@@ -37,12 +39,30 @@ from softridge import figures, plotting
 
 FIGURE = "profiles"  # the paper's figure this script draws (softridge figures reads it)
 
-QUICK_DEFAULT = figures.quick_default()
+softridge.enable_x64()  # float64: the library never changes JAX flags on import
+QUICK = figures.quick_default()  # from $SOFTRIDGE_QUICK; set True here for coarse meshes and few s
+OUT = "out/profiles"  # the sweep's cache of solves is out/cache, shared by all figures
 
 
 # %% [markdown]
-# The sweep's `profile` output samples the free surface from the tip outwards:
-# reference X and deformed (x, y), y from the base (undeformed surface at y = 1).
+# One sweep over s: the `profile` output samples the free surface from the tip
+# outwards, reference X and deformed (x, y), y from the base (undeformed surface at y = 1).
+
+# %%
+def solve(quick: bool, out, cache_dir=None, s=None, theta_s: float = 120.0, workers: int | None = None):
+    s = s or (figures.S_QUICK if quick else figures.S_FULL + figures.S_THIN)
+    return softridge.sweep(s=s, theta_s=[theta_s], outputs=("ridge_height", "profile"), on_failure="record",
+                           **figures.sweep_options(quick, out, cache_dir, workers))
+
+
+if figures.in_notebook():
+    ds = solve(QUICK, OUT)  # an xarray.Dataset over (s, θ_S)
+    print("h_r/H:", np.round(ds["ridge_height"].isel(theta_s=0).values, 4))
+
+
+# %% [markdown]
+# How well two profiles collapse in units of h_r: the largest vertical distance between
+# them over 0 ≤ x/h_r ≤ 2.
 
 # %%
 def surface(ds, i: int):
@@ -65,12 +85,9 @@ def collapse(ds, pair, reach: float = 2.0) -> float:
 
 
 # %%
-def main(out: str | Path = "out/profiles", quick: bool = QUICK_DEFAULT, cache_dir: str | Path | None = None,
-         s: tuple[float, ...] | None = None, theta_s: float = 120.0, workers: int | None = None) -> dict:
-    softridge.enable_x64()
-    s = s or (figures.S_QUICK if quick else figures.S_FULL + figures.S_THIN)
-    ds = softridge.sweep(s=s, theta_s=[theta_s], outputs=("ridge_height", "profile"), on_failure="record",
-                         **figures.sweep_options(quick, out, cache_dir, workers))
+def draw(ds):
+    """(figure, key numbers): the two panels."""
+    theta_s = float(ds["theta_s"].values[0])
     ok = [i for i in range(ds.sizes["s"]) if ds["converged"].isel(s=i, theta_s=0) == 1]
     colour, mappable = plotting.colour_scale(ds["s"].values[ok])
     fig, (ax, bx) = plotting.subplots(1, 2, size=(7.6, 3.0))
@@ -90,9 +107,27 @@ def main(out: str | Path = "out/profiles", quick: bool = QUICK_DEFAULT, cache_di
                "ridge_height": ds["ridge_height"].isel(theta_s=0).values, "converged": ds["converged"].values.ravel(),
                "collapse_thin": collapse(ds, ok[-2:]), "collapse_thick": collapse(ds, ok[:2]),
                "failures": ds.attrs["failed"]}
+    return fig, numbers
+
+
+if figures.in_notebook():
+    with plotting.style():
+        fig, numbers = draw(ds)
+    print({k: numbers[k] for k in ("collapse_thin", "collapse_thick")})
+
+
+# %% [markdown]
+# As a script (and for `softridge figures`): the same steps, writing `profiles.png`,
+# `.pdf` and `.json` under `out`.
+
+# %%
+def main(out: str | Path = OUT, quick: bool = QUICK, cache_dir: str | Path | None = None,
+         s: tuple[float, ...] | None = None, theta_s: float = 120.0, workers: int | None = None) -> dict:
+    softridge.enable_x64()
+    fig, numbers = draw(solve(quick, out, cache_dir, s, theta_s, workers))
     return figures.save(fig, out, "profiles", numbers)
 
 
 # %%
-if __name__ == "__main__":
+if __name__ == "__main__" and not figures.in_notebook():
     figures.cli(main)

@@ -16,10 +16,10 @@
 #
 # A layer of thickness H, shear modulus G and surface energy γ_s is pulled up by the
 # contact-line force γ. Two numbers define the scene: γ_s/(GH) and the solid angle
-# θ_S = 2 arccos(γ/2γ_s) (eq. (4), theta_s). `solve_ridge` finds the saddle point of the
-# energy of eq. (3) (ftot); `beta` integrates the travelling-wave power density
-# (eq. (29), beta_num) for a Chasset–Thirion exponent n and puts linear theory
-# (eq. (30), beta_lin) beside it.
+# θ_S = 2 arccos(γ/2γ_s) (eq. (4)). `solve_ridge` finds the saddle point of the
+# energy of eq. (3); `beta` integrates the travelling-wave power density
+# (eq. (29)) for a Chasset–Thirion exponent n and puts linear theory
+# (eq. (30)) beside it.
 #
 # Run top to bottom in Jupyter (the figure appears inline), or as a script
 # (`python examples/getting_started.py --help`), which writes the figure and the numbers.
@@ -68,7 +68,7 @@ if figures.in_notebook():
 # %%
 if figures.in_notebook():
     with plotting.style():
-        plotting.plot_profile(sol)
+        ax = plotting.plot_profile(sol)  # its Axes (ax.figure: the Figure), left to inspect
 
 
 # %% [markdown]

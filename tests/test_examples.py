@@ -18,8 +18,7 @@ def _load(name):
 
 def test_dissipation_tables_example(tmp_path):
     ex = _load("dissipation_tables")
-    res = ex.main(resolution="coarse", out=tmp_path, ns=(0.25,), s_values=(1.0, 10.0, 100.0), thetas_inf=(120.0,),
-                  gent_s=(100.0, 300.0))
+    res = ex.main(out=tmp_path, **ex.QUICK_SETTINGS)  # what its notebook computes in quick mode
     saved = json.loads((tmp_path / "dissipation_tables.json").read_text())
     assert saved["n"] == [0.25]
     rows = saved["scans"]["120.0"]

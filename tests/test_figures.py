@@ -13,9 +13,10 @@ import jupytext
 import numpy as np
 import pytest
 
-from softridge import figures
+from softridge import figures, linear
 
 FIGURES = figures.registry()
+BETA_DEFAULT_S1_120_N025 = 0.1394107718027856  # β(s = 1, 120°, n = 0.25), default resolution (test_regression)
 EXAMPLES = dict(FIGURES) | dict(figures.user_examples())
 
 
@@ -56,12 +57,26 @@ def test_every_paper_figure_has_a_script():
     assert len({p.name for p in FIGURES.values()}) == len(FIGURES)  # one script per figure
 
 
+# The \label{fig:…} of the paper's computed figures, in order, copied from
+# shared/paper/wetting_ridge_dissipation.tex (md5 7b6ec662f939cb94c861adefb6bdc537; fig:sketch
+# is a drawing): kept here so that the registry is compared with the paper on a clean clone too,
+# where the paper's source is not beside the checkout.
+PAPER_LABELS = ("beta_lec_exp", "schematic", "profiles", "hr", "dissipation", "dissipation2", "asymptotics",
+                "beta_lec_n", "beta_min", "beta_lec", "hr_gent", "beta_gent")
+
+
 def test_registry_matches_the_papers_labels():
+    assert figures.PAPER_FIGURES == PAPER_LABELS
+    assert tuple(FIGURES) == PAPER_LABELS  # every label has its script, found in the examples folder
+
+
+def test_pinned_labels_are_the_papers():
+    """Where the paper's source is beside this checkout, PAPER_LABELS is what it declares."""
     tex = (figures.examples_dir().parent / ".." / "shared" / "paper" / "wetting_ridge_dissipation.tex").resolve()
     if not tex.is_file():
-        pytest.skip(f"the paper's source is not beside this checkout ({tex})")
+        pytest.skip(f"the paper's source is not beside this checkout ({tex}); PAPER_LABELS is checked without it")
     labels = re.findall(r"\\label\{fig:(\w+)\}", tex.read_text())
-    assert tuple(x for x in labels if x != "sketch") == figures.PAPER_FIGURES  # fig:sketch is a drawing
+    assert tuple(x for x in labels if x != "sketch") == PAPER_LABELS
 
 
 @pytest.mark.parametrize("name", list(EXAMPLES))
@@ -73,7 +88,7 @@ def test_example_is_a_percent_notebook(name):
     markdown = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
     assert sum(c.cell_type == "code" for c in nb.cells) >= 2 and markdown.startswith("# ")
     assert "def main(" in code and "softridge.enable_x64()" in code and '__name__ == "__main__"' in code
-    assert re.search(r"eq\. \(?\w+", markdown), "markdown cells should cite the paper's equation labels"
+    assert re.search(r"eq\. \(?\w+", markdown), "markdown cells should cite the paper's equations"
     if name in FIGURES:
         assert f"Fig. {name}" in markdown
 
@@ -95,14 +110,15 @@ def test_example_writes_png_pdf_json(run, name):
 # ---------------------------------------------------------------------------- physics of each figure
 def test_schematic_tip_obeys_neumann(run):
     _, r = run("schematic")
-    assert r["tip_angle"] == pytest.approx(r["theta_s"], abs=0.5)
-    assert 0.0 < r["ridge_height"] < 1.0 and r["max_displacement"] == pytest.approx(r["ridge_height"], rel=0.05)
+    assert r["tip_angle"] == pytest.approx(r["theta_s"], abs=0.02)  # measured: 0.0039°
+    # the largest displacement is the contact line's (measured: equal to the last bit)
+    assert 0.0 < r["ridge_height"] < 1.0 and r["max_displacement"] == pytest.approx(r["ridge_height"], rel=1e-9)
 
 
 def test_beta_lec_exp_linear_theory(run, tmp_path):
     _, r = run("beta_lec_exp")
     assert r["beta_linear_positive"] and r["data_points"] == 0
-    assert r["beta_linear_thick_over_inf"] == pytest.approx(1.0, abs=2e-3)  # β̂ → β̂_∞ for thick layers
+    assert r["beta_linear_thick_over_inf"] == pytest.approx(1.0, abs=5e-4)  # β̂ → β̂_∞ for thick layers (−1.1e-4)
     assert 1e-3 < r["GH_over_gamma_s_at_min"] < 1.0 and r["beta_linear_min"] < r["beta_hat_inf"]
     data = figures.examples_dir() / "data" / "synthetic_beta_gent.csv"
     with_data = figures.load_example("beta_lec_exp").main(out=tmp_path, quick=True, cache_dir=tmp_path / "c", data=data)
@@ -112,43 +128,51 @@ def test_beta_lec_exp_linear_theory(run, tmp_path):
 def test_profiles_collapse_for_thin_layers(run):
     _, r = run("profiles")
     assert np.all(np.diff(r["ridge_height"]) > 0)
-    assert r["collapse_thin"] < 0.25 * r["collapse_thick"]
+    assert r["collapse_thin"] < 0.1 * r["collapse_thick"]  # measured: 0.038
 
 
 def test_hr_thin_layer_exponent_and_linear_limit(run):
     _, r = run("hr")
+    # quick mode: the slope over the last two s (1e2, 1e3), where linear theory's (eq.
+    # lin_ridgeheight) is 0.271 on its way to 1/4; measured: 0.2709 (179.4°), 0.2697 (120°)
+    s_pair = np.array(figures.S_QUICK[-2:])
+    h_lin = np.asarray(linear.ridge_height(s_pair, 1.0))
+    lin_slope = float(np.log(h_lin[1] / h_lin[0]) / np.log(s_pair[1] / s_pair[0]))
     for theta, slope in r["thin_slope"].items():
-        assert slope == pytest.approx(0.25, abs=0.05), theta  # eq. lin_ridgeheight
-    assert np.allclose(r["thick_over_guide"], 1.0, atol=0.05)  # the x ln x law of thick layers
+        assert slope == pytest.approx(lin_slope, abs=5e-3), theta
+    assert np.allclose(r["thick_over_guide"], 1.0, atol=0.02)  # the x ln x law of thick layers (measured: ≤ 0.010)
     i = r["theta_s"].index(179.4)
-    assert np.allclose(np.array(r["over_linear_theory"])[:, i], 1.0, atol=0.01)  # small deformation = linear
+    # small deformation = linear (measured: ≤ 5.8e-4)
+    assert np.allclose(np.array(r["over_linear_theory"])[:, i], 1.0, atol=2e-3)
 
 
 def test_dissipation_elastic_power_is_odd(run):
     _, r = run("dissipation")
-    assert r["n=0"]["even_fraction"] < 0.02  # all stored energy is released again
+    assert r["n=0"]["even_fraction"] < 0.01  # all stored energy is released again (measured: 0.0037)
     assert r["n=0.25"]["even_fraction"] > 10 * r["n=0"]["even_fraction"]
     assert r["n=0"]["stored_ahead"] > 0.0 and r["n=0.25"]["stored_ahead"] > 0.0
 
 
 def test_dissipation2_tip_and_skew(run):
     _, r = run("dissipation2")
-    assert 0.7 < r["tip_ratio_median"] < 1.3  # eq. epsilonasymptotic without fitted parameters
+    assert 0.85 < r["tip_ratio_median"] < 1.15  # eq. epsilonasymptotic without fitted parameters (measured: 0.932)
     assert r["epsilon_centroid_X"] < 0.0  # skewed to where the contact line has passed
     assert r["stored_energy_rate_even_fraction"] > 0.05  # D𝒲/Dt is not left-right antisymmetric
 
 
 def test_asymptotics_exponent(run):
     _, r = run("asymptotics")
+    # measured: exponent −1.309 (−1.25), −1.520 (−1.5); median ratio 0.734, 0.786 (quick mesh:
+    # the ridge approaches the fold-map law from below)
     for n in (0.25, 0.5):
         tip = r[f"n={n:g}"]
-        assert tip["exponent"] == pytest.approx(tip["expected_exponent"], abs=0.15)
-        assert 0.7 < tip["ratio_median_fit_range"] < 1.3
+        assert tip["exponent"] == pytest.approx(tip["expected_exponent"], abs=0.12)
+        assert 0.65 < tip["ratio_median_fit_range"] < 0.95
 
 
 def test_beta_lec_n_matches_linear_theory_at_179_4(run):
     _, r = run("beta_lec_n")
-    small = r["theta_s"]["179.4"]
+    small = r["theta_s"]["179.4"]  # measured: within 0.0065 of 1 (both checks)
     assert np.allclose(small["beta_over_beta_hat_inf"][0], 1.0, atol=0.02)  # β → β̂_∞ for thick layers
     assert np.allclose(small["beta_over_linear"], 1.0, atol=0.02)  # the whole curve: a validation
     sharp = r["theta_s"]["120"]
@@ -161,8 +185,8 @@ def test_beta_min_deepens_for_sharp_ridges(run):
     i, j = r["theta_inf"].index(179.4), r["theta_inf"].index(120.0)
     assert np.allclose(inf[i], 1.0, atol=0.02) and np.all(inf[j] > 1.05) and np.all(np.diff(inf[j]) > 0)
     ratio = np.array(r["beta_min_over_linear_same_grid"])
-    assert np.allclose(ratio[r["theta_min"].index(179.4)], 1.0, atol=0.03)
-    assert np.all(ratio[r["theta_min"].index(120.0)] < 0.95)
+    assert np.allclose(ratio[r["theta_min"].index(179.4)], 1.0, atol=0.015)  # measured: ≤ 0.0053
+    assert np.all(ratio[r["theta_min"].index(120.0)] < 0.9)  # measured: 0.81, 0.69
 
 
 def test_beta_lec_large_deformation_lowers_the_minimum(run):
@@ -173,33 +197,43 @@ def test_beta_lec_large_deformation_lowers_the_minimum(run):
 def test_hr_gent_saturates(run):
     _, r = run("hr_gent")
     for im, g in r["gent"].items():
-        assert g["thin_slope"] < r["thin_slope_neo_hookean"] - 0.05, im  # the 1/4 law breaks down
+        # the 1/4 law breaks down (measured: 0.102 against 0.264)
+        assert g["thin_slope"] < r["thin_slope_neo_hookean"] - 0.1, im
         nh = r["neo_hookean"][r["s_neo_hookean"].index(r["s_gent"][1])]
         assert g["at_profile_s"] < nh
 
 
 def test_beta_gent_vanishes_for_thin_layers(run):
     _, r = run("beta_gent")
-    assert r["thin_slope_neo_hookean"] > 0.0  # Neo-Hookean: past its minimum, β rises again
+    assert r["thin_slope_neo_hookean"] > 0.05  # Neo-Hookean: past its minimum, β rises again (measured: 0.133)
     for im, g in r["gent"].items():
-        assert r["expected_slope"] - 0.05 < g["thin_slope"] < 0.0, im  # eq. gent_beta_scaling bounds the fall
+        # eq. gent_beta_scaling bounds the fall (measured: −0.387 against −0.75 in quick mode)
+        assert r["expected_slope"] - 0.05 < g["thin_slope"] < -0.2, im
 
 
 def test_getting_started(run):
     _, r = run("getting_started")
-    assert r["tip_angle"] == pytest.approx(120.0, abs=0.5)
-    assert 0.0 < r["beta_error"] < 0.1 * r["beta"] and r["beta"] == pytest.approx(r["beta_linear"], rel=0.2)
+    assert r["tip_angle"] == pytest.approx(120.0, abs=0.02)  # measured: 0.0039°
+    assert 0.0 < r["beta_error"] < 0.05 * r["beta"]  # measured: 0.013
+    # large deformation raises β above linear theory (measured: 1.096), and the quick value
+    # meets the default resolution's (tests/test_regression.py) within its error estimate
+    # (measured: 1.0e-3 against 1.8e-3)
+    assert r["beta"] > 1.05 * r["beta_linear"]
+    assert abs(r["beta"] - BETA_DEFAULT_S1_120_N025) <= r["beta_error"]
 
 
 def test_gradients_agree_with_finite_differences(run):
     _, r = run("gradients")
-    assert all(v < 1e-6 for v in r["best_relative_difference"].values()), r["best_relative_difference"]
+    # measured: ≤ 1.4e-8 (∂β/∂s)
+    assert all(v < 5e-8 for v in r["best_relative_difference"].values()), r["best_relative_difference"]
 
 
 def test_fitting_recovers_the_synthetic_exponent(run):
     _, r = run("fitting")
     assert r["synthetic"] and r["converged"] and r["fitted"] == ["n"]
-    assert r["n"] == pytest.approx(float(r["true"]["n"]), abs=0.03)
+    # measured: 0.29655 ± 0.00208 (1.7 σ from the truth)
+    assert r["n"] == pytest.approx(float(r["true"]["n"]), abs=0.01)
+    assert abs(r["n"] - float(r["true"]["n"])) <= 3.0 * r["n_err"]
 
 
 # ---------------------------------------------------------------------------- the runner and its command line
@@ -228,10 +262,13 @@ def test_run_figures_records_a_failing_figure(tmp_path, monkeypatch):
 
 
 def test_runner_errors_are_clear(tmp_path, monkeypatch):
-    with pytest.raises(ValueError, match="unknown figure"):
+    with pytest.raises(ValueError, match=r"^unknown figure\(s\) \['no_such_figure'\]; "
+                                         r"choose from \['beta_lec_exp', 'schematic', "):
         figures.run_figures(tmp_path, only=["no_such_figure"])
     monkeypatch.setenv(figures.EXAMPLES_ENV, str(tmp_path))
-    with pytest.raises(FileNotFoundError, match="not installed with the package"):
+    missing = (rf"^softridge figures: no example scripts declaring FIGURE = '<label>' in {re.escape(str(tmp_path))}\. "
+               r"They are not installed with the package")
+    with pytest.raises(FileNotFoundError, match=missing):
         figures.run_figures(tmp_path, quick=True)
 
 
@@ -248,9 +285,15 @@ def test_quick_default_and_example_command_line(tmp_path, monkeypatch, cache):
 
 def test_notebook_cells_run_in_a_kernel_like_namespace(tmp_path, monkeypatch):
     """Executed cell by cell as Jupyter would (``__name__ == "__main__"``, the kernel's own
-    argv), an example runs with its defaults and SOFTRIDGE_QUICK=1."""
+    argv), an example builds its state at the top level with SOFTRIDGE_QUICK=1 and leaves
+    its figure open to be shown inline: nothing is parsed from the kernel's argv, nothing
+    is written (the script's `figures.cli(main)` does not run in a notebook).
+    tests/test_notebooks.py executes every example in a real kernel."""
     import sys
     import types
+
+    import matplotlib.figure
+    import matplotlib.pyplot as plt
 
     nb = jupytext.read(FIGURES["beta_lec_exp"])
     monkeypatch.chdir(tmp_path)
@@ -261,5 +304,10 @@ def test_notebook_cells_run_in_a_kernel_like_namespace(tmp_path, monkeypatch):
     for cell in nb.cells:
         if cell.cell_type == "code":
             exec(compile(cell.source, "<cell>", "exec"), namespace)
-    assert namespace["QUICK_DEFAULT"] is True
-    assert (tmp_path / "out" / "beta_lec_exp" / "beta_lec_exp.png").is_file()
+    try:
+        assert namespace["QUICK"] is True
+        assert isinstance(namespace["fig"], matplotlib.figure.Figure) and plt.fignum_exists(namespace["fig"].number)
+        assert namespace["numbers"]["beta_linear_positive"] and namespace["ds"].sizes["s"] == 40  # quick grid
+        assert not (tmp_path / "out" / "beta_lec_exp" / "beta_lec_exp.png").exists()
+    finally:
+        plt.close(namespace.get("fig"))

@@ -22,6 +22,7 @@ from pathlib import Path
 
 from docutils import nodes
 from docutils.statemachine import StringList
+from executed_notebooks import executed
 from sphinx import addnodes
 from sphinx.util import logging
 from sphinx.util.docutils import SphinxDirective
@@ -227,12 +228,17 @@ def gallery_downloads(app, doctree):
 def read_example(text: str, **kwargs):
     """An example script as a notebook (jupytext percent format), Python kernel by default.
 
+    Where the test suite has executed the same example against the same softridge
+    (`executed_notebooks.execution_key`), its executed notebook is used: conf.py then
+    excludes it from execution, and myst-nb shows its outputs.
+
     Scripts without a jupytext header carry no kernel or language; a notebook needs both
     (for its syntax highlighting and for the kernel that executes it).
     """
     import jupytext
 
-    notebook = jupytext.reads(text, fmt="py:percent", **kwargs)
+    done = executed(text)
+    notebook = done if done is not None else jupytext.reads(text, fmt="py:percent", **kwargs)
     notebook.metadata.setdefault("kernelspec", {"display_name": "Python 3", "language": "python", "name": "python3"})
     notebook.metadata.setdefault("language_info", {"name": "python", "pygments_lexer": "ipython3"})
     return notebook

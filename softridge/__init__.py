@@ -6,6 +6,7 @@ the environment variable ``JAX_ENABLE_X64=1`` before the first solve.
 """
 
 import importlib
+import importlib.util
 import sys
 import types
 from typing import TYPE_CHECKING
@@ -97,6 +98,8 @@ def __getattr__(name):
         value = importlib.import_module(f".{name}", __name__)
     elif name in _EXPORTS:
         value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    elif not name.startswith("_") and importlib.util.find_spec(f"{__name__}.{name}") is not None:
+        value = importlib.import_module(f".{name}", __name__)  # any other module, as an eager import had it
     else:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     globals()[name] = value  # the next access is a plain attribute

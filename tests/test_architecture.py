@@ -149,3 +149,7 @@ def test_every_public_name_resolves():
         assert getattr(softridge, name) is not None, name
     assert callable(softridge.beta) and callable(softridge.sweep)
     assert not isinstance(softridge.beta, types.ModuleType)
+    # every other module is an attribute of the package without its own import, as before
+    for info in pkgutil.iter_modules(softridge.__path__):
+        if info.name not in ("beta", "sweep", "__main__") and not info.name.startswith("_"):
+            assert isinstance(getattr(softridge, info.name), types.ModuleType), info.name

@@ -22,12 +22,12 @@ every argument must indeed be valid); real computes all use one coarse solution
 
 from __future__ import annotations
 
+import importlib
 import json
 import math
 import numbers
 import os
 import re
-import sys
 import types
 
 import numpy as np
@@ -49,9 +49,9 @@ from softridge.solution import RidgeSolution
 from softridge.solver_cache import resolve_cache
 from softridge.tip import compare_tip
 
-BETA_MODULE = sys.modules["softridge.beta"]  # `softridge.beta` is the function
-RIDGE_MODULE = sys.modules["softridge.ridge"]
-FORCE_MODULE = sys.modules["softridge.force"]  # `softridge.force_at` is the function
+BETA_MODULE = importlib.import_module("softridge.beta")  # `softridge.beta` is the function
+RIDGE_MODULE = importlib.import_module("softridge.ridge")
+FORCE_MODULE = importlib.import_module("softridge.force")  # `softridge.force_at` is the function
 
 
 SCALE = int(os.environ.get("SOFTRIDGE_FUZZ_SCALE", "1"))  # e.g. 10 for a deeper (slower) run

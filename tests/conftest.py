@@ -1,5 +1,13 @@
+import os
+
 import jax
 import pytest
+
+# The command-line tests run `softridge.cli.main` in this process, and the CLI switches on JAX's
+# persistent compilation cache: it would then stay on for every later test (each compilation
+# written to disk; in a clean-checkout run JAX crashed serialising one). Tests run without it;
+# tests/test_notebooks.py gives its kernels a cache of their own for the session.
+os.environ["SOFTRIDGE_COMPILATION_CACHE"] = "off"
 
 # Tests compute in float64, set here explicitly (the library never flips it on import).
 jax.config.update("jax_enable_x64", True)

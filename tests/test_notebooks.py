@@ -95,10 +95,10 @@ def _slowest_cell(nb) -> float:
 def kernel_env(tmp_path_factory):
     """(working folder shared by the kernels, their environment).
 
-    JAX's persistent compilation cache of the kernels is softridge's own, as for the
-    command line and the docs build (`softridge.compilation`: $SOFTRIDGE_COMPILATION_CACHE,
-    else ~/.cache/softridge/jax); with SOFTRIDGE_COMPILATION_CACHE=off, a folder of this
-    session (the kernels still share what they compile)."""
+    The kernels share a JAX persistent compilation cache: softridge's own
+    (`softridge.compilation`: $SOFTRIDGE_COMPILATION_CACHE, else ~/.cache/softridge/jax)
+    where it is on, else (as under tests/conftest.py, which switches it off for the test
+    process) a folder of this session, so that a kernel loads what an earlier one compiled."""
     run_dir = tmp_path_factory.mktemp("notebooks")
     env = dict(os.environ)
     jax_cache = os.environ.get(compilation.ENV) or str(compilation.default_directory())

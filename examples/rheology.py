@@ -14,12 +14,15 @@
 # %% [markdown]
 # # A measured rheology: its Prony fit and the force–velocity curve D(U)
 #
-# The power density of eq. (18) (P_psi) holds for any relaxation function. Here the
-# "measurement" is made by the library from a documented model — a Chasset–Thirion solid
-# G* = G[1 + (iωλ)^n] (eq. (23), CT_fourier) with G = 1 kPa, n = 0.55, λ = 10 ms, PDMS-like —
-# over four decades of ω, fitted by a non-negative Prony series, and the dissipation D(U)
-# follows for a thick and a thin layer, with linear theory (eq. (30), beta_lin, for the same
-# G*) beside it and the validity indicator tan δ at the ridge's frequency U/h_r.
+# The power density of eq. (18) holds for any relaxation function. Here the "measurement" is
+# made by the library from a documented model: a PDMS-like Chasset–Thirion solid
+# G* = G[1 + (iωλ)^n] (eq. (23)) with G = 1 kPa, n = 0.55, λ = 10 ms, whose power-law memory
+# is cut off outside relaxation times 1 ms … 10 s (a network with a longest and a shortest
+# relaxation time, written exactly as a Prony series). It is sampled over a rheometer's four
+# decades of ω and fitted by a non-negative Prony series; the dissipation D(U) follows for a
+# thick and a thin layer, with linear theory (eq. (30) with the same G*) beside it and the
+# validity indicator tan δ at the ridge's frequency U/h_r. Where U/h_r lies inside the band of
+# relaxation times, D ∝ U^{1+n} as for the paper's power law; outside it, D departs from it.
 
 # %%
 from pathlib import Path
@@ -36,7 +39,8 @@ FIGURE = None  # not a figure of the paper
 softridge.enable_x64()
 QUICK = figures.quick_default()  # True: coarse meshes (or set SOFTRIDGE_QUICK=1)
 
-MODEL = ChassetThirion(0.55, 1e-2, 1e3)  # n, λ [s], G [Pa]: the documented model of the data
+POWER_LAW = ChassetThirion(0.55, 1e-2, 1e3)  # n, λ [s], G [Pa]: the paper's law
+MODEL = POWER_LAW.to_prony(1e-3, 1e1)  # its memory between 1 ms and 10 s: the documented model of the data
 OMEGA = np.logspace(-1, 3, 25)  # rad/s, a rheometer's four decades
 GAMMA_S = 0.036  # N/m; with G it fixes H = γ_s/(sG)
 
@@ -52,7 +56,7 @@ def compute(quick: bool = QUICK, thicknesses=(1.0, 30.0), speeds=None) -> dict:
         scene = softridge.Scene(s, 120.0)
         sol = softridge.solve_ridge(scene, resolution="coarse" if quick else "default")
         fv = softridge.dissipation_force(scene, fit.rheology, U, H=H, solution=sol)
-        power = softridge.dissipation_force(scene, MODEL, U, H=H, solution=sol)  # the paper's power law
+        power = softridge.dissipation_force(scene, POWER_LAW, U, H=H, solution=sol)  # the paper's power law
         curves[s] = {"H": H, "fit": fv, "power_law": power}
     return {"data": data, "fit": fit, "U": U, "curves": curves}
 
@@ -85,7 +89,7 @@ def draw(res, axes):
         axes[1].loglog(res["U"], c["power_law"].dissipation, "--", label=f"s = {s:g}, power law")
     axes[1].set_xlabel("U [m/s]")
     axes[1].set_ylabel("D [W/m]")
-    axes[1].legend()
+    axes[1].legend(loc="upper left", fontsize="small")
 
 
 # %%

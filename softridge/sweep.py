@@ -618,8 +618,6 @@ def sweep(
         model=model,
         resolution=res.name,
         sampling=json.dumps(dataclasses.asdict(smp)) if ns or force else "",
-        rheology=repr(force[0]) if force else "",
-        H=force[2] if force else float("nan"),
         softridge_version=__version__,
         scenes=sum(len(c) for c in chains),
         solved=stats["solved"],
@@ -630,6 +628,8 @@ def sweep(
         workers=stats["workers"],
         wall_time_s=time.perf_counter() - t_start,
     )
+    if force:  # the rheology and layer thickness of the "dissipation" output
+        ds.attrs.update(rheology=repr(force[0]), H=force[2])
     _describe(ds)
     return ds
 
@@ -640,12 +640,16 @@ def _describe(ds) -> None:
         "ridge_height_error": ("h_r/H", "|h_r − h_r(one level coarser)|"),
         "tip_angle": ("degree", "measured solid opening angle at the tip"),
         "solve_time": ("s", "wall time of the static solve"),
-        "beta": ("1", "dissipation factor β, eq. (beta_num)"),
+        "beta": ("1", "dissipation factor β, eq. (29)"),
         "beta_error": ("1", "error estimate of β (mesh + sampling + tip law)"),
-        "beta_linear": ("1", "linear theory β̂, eq. (beta_lin)"),
+        "beta_linear": ("1", "linear theory β̂, eq. (30)"),
         "beta_hat_inf": ("1", "half-space linear theory β̂_∞"),
         "ridge_height_linear": ("h_r/H", "linear-theory ridge height"),
         "converged": ("1", "1 where the scene converged"),
+        "dissipation": ("W/m", "dissipated power per unit contact-line length D(U), eq. (19)"),
+        "delta_cos": ("1", "cos θ_eq − cos θ = D/(γU)"),
+        "delta_cos_error": ("1", "uncertainty of delta_cos from the tip extrapolation"),
+        "loss_tangent": ("1", "tan δ = G″/G′ at the ridge's frequency U/h_r"),
         "profile_X": ("H", "reference position along the free surface"),
         "profile_x": ("H", "deformed horizontal position of the free surface"),
         "profile_y": ("H", "deformed height of the free surface above the base"),
@@ -655,6 +659,8 @@ def _describe(ds) -> None:
             ds[name].attrs.update(units=units, long_name=long_name)
     ds["s"].attrs.update(long_name="s = γ_s/(GH)")
     ds["theta_s"].attrs.update(units="degree", long_name="solid angle θ_S")
+    if "U" in ds.coords:
+        ds["U"].attrs.update(units="m/s", long_name="contact-line speed U")
 
 
 # ---------------------------------------------------------------------------

@@ -31,10 +31,13 @@ class NewtonOptions:
     step_tol : float
         Converged also needs the last step ‖Δz‖∞ ≤ step_tol · (1 + ‖z‖∞), or a residual
         that stopped halving below the tolerance.
-    floor_band : float
-        A residual above the tolerance but within ``floor_band`` tolerances is accepted as
-        the round-off floor when the last ``floor_iterations`` steps were all below
-        step_tol and did not halve it (very fine tip meshes: the message says so).
+    floor_band : float or None
+        Off by default (None). A residual above the tolerance but within ``floor_band``
+        tolerances is then accepted as the round-off floor when the last
+        ``floor_iterations`` steps were all below step_tol and did not halve it: tip
+        elements far below the presets' (e.g. 1e-6 γ_s/G converges with 100; the message
+        says so). Not the default: on the presets it changed a fit's path (one more cold
+        solve, same estimates).
     floor_iterations : int
         How many round-off steps show the floor.
     armijo : float
@@ -57,7 +60,7 @@ class NewtonOptions:
     max_iterations: int = 25
     rtol: float = 1e-10  # ‖r‖₂ ≤ rtol · force scale
     step_tol: float = 1e-9  # ‖Δz‖∞ ≤ step_tol · (1 + ‖z‖∞)
-    floor_band: float = 100.0
+    floor_band: float | None = None
     floor_iterations: int = 3
     armijo: float = 1e-4
     min_step_length: float = 2.0**-12
@@ -232,7 +235,8 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
         # There the Newton steps are round-off too and no longer reduce the residual.
         k = options.floor_iterations
         recent = st.residual_history[-(k + 1):]
-        if (rnorm <= options.floor_band * tol and len(st.step_history) >= k and len(recent) == k + 1
+        if (options.floor_band is not None and rnorm <= options.floor_band * tol
+                and len(st.step_history) >= k and len(recent) == k + 1
                 and max(st.step_history[-k:]) <= options.step_tol * (1.0 + np.abs(z).max())
                 and min(recent[1:]) > 0.5 * recent[0]):
             st.converged = True

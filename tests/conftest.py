@@ -13,6 +13,19 @@ os.environ["SOFTRIDGE_COMPILATION_CACHE"] = "off"
 jax.config.update("jax_enable_x64", True)
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _release_compiled_code():
+    """Drop JAX's compiled executables after each test module. Every XLA CPU executable keeps
+    memory mappings: two modules left 14,213 in the process (measured), and the whole suite
+    ran past the kernel's limit of 65,530 (vm.max_map_count), where XLA crashed compiling
+    (a segmentation fault in test_yeoh, the last module, twice on a clean checkout)."""
+    yield
+    import gc
+
+    jax.clear_caches()
+    gc.collect()
+
+
 @pytest.fixture(scope="session")
 def solve():
     """Memoised solve_ridge: scenes shared between tests are solved once."""

@@ -90,20 +90,24 @@ def test_newton_accepts_the_round_off_floor_and_only_that():
     from softridge.newton import NewtonOptions, newton
 
     z0 = np.zeros(4)
-    opts = NewtonOptions(rtol=1e-12, backend="superlu")
+    opts = NewtonOptions(rtol=1e-12, backend="superlu", floor_band=100.0)
     # the noise sits 10× above the tolerance: round-off steps (1e-11) that do not reduce it
     z, st, _ = newton(_noisy_problem(1e-11), z0, opts)
     assert st.converged and "round-off floor" in st.message and np.abs(z - 2.0).max() < 1e-10
+    _, st, _ = newton(_noisy_problem(1e-11), z0, NewtonOptions(rtol=1e-12, backend="superlu"))
+    assert not st.converged  # the rule is off by default
     # 1e4 tolerances above: not a floor the band accepts (a real stall is never called converged)
     z, st, _ = newton(_noisy_problem(1e-8), z0, opts)
     assert not st.converged and "round-off" not in st.message  # measured: the line search gives up
 
 
 def test_a_tip_element_of_1e_6_converges():
-    """The scene refused before the floor rule (the continuation halved the load down to 0.0117):
-    h_r as on the 1e-5 tip within the coarse level's error, the Neumann angle at the tip."""
+    """Refused without the floor rule (the continuation halves the load down to 0.0117); with
+    it, h_r as on the 1e-5 tip within the coarse level's error, the Neumann angle at the tip."""
+    from softridge.newton import NewtonOptions
+
     res = Resolution("tip1e-6r1", 2, 2.0, 1.5, 16.0, 1, tip_fraction=1e-6)
-    sol = softridge.solve_ridge(S, THETA, resolution=res)
+    sol = softridge.solve_ridge(S, THETA, resolution=res, newton_options=NewtonOptions(floor_band=100.0))
     ref = softridge.solve_ridge(S, THETA, resolution=Resolution("tip1e-5r1", 2, 2.0, 1.5, 16.0, 1, tip_fraction=1e-5))
     assert sol.converged and sol.mesh.min_tip_element_size() < 2e-6
     # measured: h_r 0.1651091 (1e-5 tip: see ref), tip angle 120.00004°

@@ -13,17 +13,27 @@ os.environ["SOFTRIDGE_COMPILATION_CACHE"] = "off"
 jax.config.update("jax_enable_x64", True)
 
 
+MAPPING_LIMIT = 30_000  # of the kernel's vm.max_map_count = 65,530
+
+
 @pytest.fixture(scope="module", autouse=True)
 def _release_compiled_code():
-    """Drop JAX's compiled executables after each test module. Every XLA CPU executable keeps
-    memory mappings: two modules left 14,213 in the process (measured), and the whole suite
-    ran past the kernel's limit of 65,530 (vm.max_map_count), where XLA crashed compiling
-    (a segmentation fault in test_yeoh, the last module, twice on a clean checkout)."""
+    """Drop JAX's compiled executables after a test module once the process holds many memory
+    mappings. Every XLA CPU executable keeps some: two modules left 14,213 (measured), and the
+    whole suite ran past the kernel's limit of 65,530 (vm.max_map_count), where XLA crashed
+    compiling (a segmentation fault in the last module, twice on a clean checkout). Dropping
+    them after every module instead costs a recompilation per module."""
     yield
-    import gc
+    try:
+        with open("/proc/self/maps") as maps:
+            mappings = sum(1 for _ in maps)
+    except OSError:  # not Linux: no such limit to watch
+        return
+    if mappings > MAPPING_LIMIT:
+        import gc
 
-    jax.clear_caches()
-    gc.collect()
+        jax.clear_caches()
+        gc.collect()
 
 
 @pytest.fixture(scope="session")

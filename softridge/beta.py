@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import time
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 
@@ -27,7 +26,7 @@ from .dissipation import (
 from .frozen import freeze
 from .kernel import PowerLaw
 from .mesh import coarsen
-from .ridge import solve_ridge
+from .ridge import solved
 from .scene import as_scene
 from .solution import RidgeSolution
 from .solver_cache import resolve_cache
@@ -192,19 +191,7 @@ def beta(s, theta_s=None, n=None, material=None, I_m=None, *, model=None, soluti
     if sampling is not None:
         get_sampling(sampling)  # before the solve
     cache = resolve_cache(cache)
-    if solution is None:
-        t0 = time.perf_counter()
-        solution = solve_ridge(scene, resolution=resolution, cache=cache)
-        solve_time = time.perf_counter() - t0
-    else:
-        if not isinstance(solution, RidgeSolution):
-            raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
-        p = solution.scene
-        if not (np.isclose(p.s, scene.s) and np.isclose(p.theta_s, scene.theta_s)
-                and type(p.material) is type(scene.material)
-                and np.allclose(jax.tree_util.tree_leaves(p.material), jax.tree_util.tree_leaves(scene.material))):
-            raise ValueError(f"solution is for {p.to_dict()}, not for {scene.to_dict()}")
-        solve_time = 0.0
+    solution, solve_time = solved(scene, solution, resolution, cache)
     t0 = time.perf_counter()
     smp = sampling_for(solution.resolution, sampling)
     ls = line_sampling(solution, smp, cache=cache)

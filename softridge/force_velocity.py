@@ -45,7 +45,7 @@ from .implicit import implicit_gradient
 from .materials import as_material
 from .resolution import get_resolution, mesh_key
 from .rheology import Rheology, check_rheology
-from .ridge import factorization, solution_for, solve_ridge, workspace
+from .ridge import factorization, solution_for, solved, workspace
 from .scene import Scene, as_scene, check_s, check_theta
 from .sensitivity import RidgeResidual, scene_parameters
 from .solution import RidgeSolution
@@ -254,18 +254,10 @@ def dissipation_force(scene, rheology, U, *, H, theta_eq=None, solution: RidgeSo
         theta_eq = finite_number("theta_eq (liquid equilibrium angle, deg)", theta_eq)
         if not 0.0 < theta_eq < 180.0:
             raise ValueError(f"theta_eq (liquid equilibrium angle) must lie in (0, 180) degrees, got {theta_eq!r}")
-    smp = sampling_for(get_resolution(resolution) if solution is None else solution.resolution, sampling)
+    smp = sampling_for(solution.resolution if isinstance(solution, RidgeSolution) else get_resolution(resolution),
+                       sampling)
     cache = resolve_cache(cache)
-    if solution is None:
-        t0 = time.perf_counter()
-        solution = solve_ridge(scene, resolution=resolution, cache=cache)
-        solve_time = time.perf_counter() - t0
-    else:
-        if not isinstance(solution, RidgeSolution):
-            raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
-        if not (np.isclose(solution.s, scene.s) and np.isclose(solution.theta_s, scene.theta_s)):
-            raise ValueError(f"solution is for {solution.scene.to_dict()}, not for {scene.to_dict()}")
-        solve_time = 0.0
+    solution, solve_time = solved(scene, solution, resolution, cache)
     t0 = time.perf_counter()
     s, g = solution.s, solution.scene.gamma_ratio
     ls = line_sampling(solution, smp, cache=cache)

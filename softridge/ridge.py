@@ -629,6 +629,54 @@ def solution_for(scene, resolution="default", cache=None) -> tuple[RidgeSolution
     return sol, how
 
 
+def solved(scene, solution=None, resolution="default", cache=None) -> tuple[RidgeSolution, float]:
+    """The static solution of ``scene``: the given one, checked to be of that scene, else a solve.
+
+    What the entry points that start from a static ridge (`softridge.beta`,
+    `softridge.dissipation_force`) share.
+
+    Parameters
+    ----------
+    scene : Scene
+    solution : RidgeSolution, optional
+        A solution the caller has; it must be of ``scene`` (s, θ_S and the material).
+    resolution : str or Resolution
+        Of the solve, when no solution is given.
+    cache : SolverCache, optional
+
+    Returns
+    -------
+    solution : RidgeSolution
+    solve_time : float
+        Seconds of the solve (0.0 for a given solution).
+
+    Raises
+    ------
+    TypeError
+        For a ``solution`` that is not a RidgeSolution.
+    ValueError
+        For a solution of another scene.
+    SolverError
+        When the solve fails.
+
+    Example
+    -------
+    >>> sol, seconds = solved(as_scene(1.0, 120.0), resolution="coarse")    # doctest: +SKIP
+    """
+    if solution is None:
+        t0 = time.perf_counter()
+        solution = solve_ridge(scene, resolution=resolution, cache=cache)
+        return solution, time.perf_counter() - t0
+    if not isinstance(solution, RidgeSolution):
+        raise TypeError(f"solution must be a RidgeSolution (from solve_ridge), got {type(solution).__name__}")
+    p = solution.scene
+    if not (np.isclose(p.s, scene.s) and np.isclose(p.theta_s, scene.theta_s)
+            and type(p.material) is type(scene.material)
+            and np.allclose(jax.tree_util.tree_leaves(p.material), jax.tree_util.tree_leaves(scene.material))):
+        raise ValueError(f"solution is for {p.to_dict()}, not for {scene.to_dict()}")
+    return solution, 0.0
+
+
 def remember(solution: RidgeSolution, cache=None) -> None:
     """Seed ``cache`` with a solution you already have.
 

@@ -267,7 +267,7 @@ def _validating_solve(scene, resolution="default", cache=None):
        several=st.booleans())
 def test_beta(monkeypatch, sol, which, value, given_solution, several):
     """β from the coarse solution (real compute) or up to the solve (stand-in)."""
-    monkeypatch.setattr(BETA_MODULE, "solve_ridge", _validating_solve)
+    monkeypatch.setattr(RIDGE_MODULE, "solve_ridge", _validating_solve)  # what ridge.solved calls
     kwargs = dict(BETA_BASE, n=[0.25, 0.5] if several else 0.25)
     if given_solution:
         kwargs["solution"] = sol

@@ -247,7 +247,7 @@ def test_kills_during_cache_writes_lose_no_finished_scene(standin, reference, tm
     assert sum(t["killed"] for t in trials if t["hook"] is None) == plan["random_kills"]
     # at least a quarter of them stopped the sweep half-way (the hooks above kill inside a file
     # at each phase deterministically; how many random kills land inside one depends on the
-    # machine's speed: 3–8 of 20 measured)
+    # machine's speed)
     assert partial >= 5, (partial, mid_file, report["whole_run_s"])
 
 

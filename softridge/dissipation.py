@@ -779,16 +779,18 @@ def dissipation_fields(solution: RidgeSolution, n, depths=None, sampling="defaul
         depths = _validate_depths(depths)
     ls = line_sampling(solution, sampling, depths, cache)
     X, C, Cinv = metric_on_lines(solution.displacement, ls)
-    alpha, work, eps = jax.vmap(_fields_on_line, in_axes=(0, 0, 0, None))(X, C, Cinv, kernel)
-    pref = float(kernel.prefactor(solution.s, solution.scene.gamma_ratio))
-    return DissipationFields(
-        X=np.asarray(X),
-        Y=1.0 - ls.depths,
-        power_density=pref * np.asarray(alpha),
-        stored_energy_rate=pref * np.asarray(work),
-        dissipation_density=-pref * np.asarray(eps),
-        n=float(kernel.n),
-    )
+    alpha, work, eps = _scaled(kernel, solution.s, solution.scene.gamma_ratio,
+                               jax.vmap(_fields_on_line, in_axes=(0, 0, 0, None))(X, C, Cinv, kernel))
+    return DissipationFields(X=np.asarray(X), Y=1.0 - ls.depths, power_density=alpha, stored_energy_rate=work,
+                             dissipation_density=eps, n=float(kernel.n))
+
+
+def _scaled(kernel, s, gamma_ratio, fields):
+    """α, D𝒲/Dt, ε in the units of α (eq. (26)) from the line integrals of `_fields_on_line`:
+    the prefactor of eq. (28), with ε = −(its integral) (see the module docstring)."""
+    alpha, work, eps = fields
+    pref = float(kernel.prefactor(s, gamma_ratio))
+    return pref * np.asarray(alpha), pref * np.asarray(work), -pref * np.asarray(eps)
 
 
 def fields_from_metric(X, C, Cinv, n, s, gamma_ratio):
@@ -827,7 +829,5 @@ def fields_from_metric(X, C, Cinv, n, s, gamma_ratio):
     [0.0, 0.0, 0.0]
     """
     kernel = as_kernel(n, allow_zero=True)
-    alpha, work, eps = _fields_on_line(jnp.asarray(X, dtype=float), jnp.asarray(C, dtype=float),
-                                       jnp.asarray(Cinv, dtype=float), kernel)
-    pref = float(kernel.prefactor(s, gamma_ratio))
-    return pref * np.asarray(alpha), pref * np.asarray(work), -pref * np.asarray(eps)
+    return _scaled(kernel, s, gamma_ratio, _fields_on_line(jnp.asarray(X, dtype=float), jnp.asarray(C, dtype=float),
+                                                           jnp.asarray(Cinv, dtype=float), kernel))

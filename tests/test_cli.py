@@ -115,7 +115,7 @@ def test_fit_json_recovers_n_and_writes_its_files(tmp_path, capsys):
 @pytest.fixture
 def no_compute(monkeypatch):
     """Every solve fails the test: bad input must be refused before."""
-    forbidden = {"solve_ridge": ("softridge", "softridge.ridge", "softridge.beta"),
+    forbidden = {"solve_ridge": ("softridge", "softridge.ridge"),
                  "solution_for": ("softridge.fit", "softridge.differentiable"),
                  "run_scene": ("softridge.sweep",)}
 

@@ -18,6 +18,7 @@ import jax.numpy as jnp
 import numpy as np
 import scipy.sparse as sp
 
+from .compilation import to_device
 from .element import (
     EDGE_POINTS,
     EDGE_WEIGHTS,
@@ -224,20 +225,20 @@ def discretize(mesh: Mesh) -> Discretization:
     csr_indptr = np.searchsorted(csr_rows, np.arange(n + 1)).astype(np.int32)
 
     arrays = MeshArrays(
-        elem_u=jnp.asarray(elem_u, dtype=jnp.int32),
-        elem_p=jnp.asarray(elem_p, dtype=jnp.int32),
-        grad_N=jnp.asarray(grad_N),
-        weights=jnp.asarray(weights),
-        p1_at_q=jnp.asarray(p1_values(TRI_POINTS)),
-        edge_u=jnp.asarray(edge_u, dtype=jnp.int32),
-        edge_dX=jnp.asarray(edge_dX),
-        edge_dN=jnp.asarray(edge_p2_derivatives(EDGE_POINTS)),
-        edge_w=jnp.asarray(EDGE_WEIGHTS),
-        free=jnp.asarray(free, dtype=jnp.int32),
-        tip_uy=jnp.asarray(tip_uy, dtype=jnp.int32),
-        hess_keep=jnp.asarray(keep, dtype=jnp.int32),
-        hess_slot=jnp.asarray(slot, dtype=jnp.int32),
-        csr_indices=jnp.asarray(csr_indices),
+        elem_u=to_device(elem_u, np.int32),
+        elem_p=to_device(elem_p, np.int32),
+        grad_N=to_device(grad_N),
+        weights=to_device(weights),
+        p1_at_q=to_device(p1_values(TRI_POINTS)),
+        edge_u=to_device(edge_u, np.int32),
+        edge_dX=to_device(edge_dX),
+        edge_dN=to_device(edge_p2_derivatives(EDGE_POINTS)),
+        edge_w=to_device(EDGE_WEIGHTS),
+        free=to_device(free, np.int32),
+        tip_uy=to_device(tip_uy, np.int32),
+        hess_keep=to_device(keep, np.int32),
+        hess_slot=to_device(slot, np.int32),
+        csr_indices=to_device(csr_indices),
     )
     return Discretization(
         mesh=mesh,

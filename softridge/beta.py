@@ -10,11 +10,11 @@ from __future__ import annotations
 import dataclasses
 import time
 
-import jax.numpy as jnp
 import numpy as np
 
 from . import linear
 from .checks import is_concrete, validate_n
+from .compilation import to_device
 from .dissipation import (
     beta_from_displacement,
     beta_parts_on_meshes,
@@ -210,7 +210,7 @@ def beta(s, theta_s=None, n=None, material=None, I_m=None, *, model=None, soluti
         fields.append(solution.previous_displacement[: coarse_mesh.n_nodes])
         samplings.append(resample(ls, coarse_mesh, cache))
     # every n in one evaluation: the exponential sum's per-node line sums do not depend on n
-    kernel = PowerLaw(jnp.asarray(ns, dtype=float))
+    kernel = PowerLaw(to_device(ns, float))
     bs, tips = (np.asarray(x) for x in beta_parts_on_meshes(tuple(fields), tuple(samplings), s, g, kernel)[:2])
     coarse_beta = np.asarray(beta_from_displacement(solution.displacement, ls_coarse, s, g, kernel))
     values, errors, parts = [], [], []

@@ -44,6 +44,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .checks import is_complex, is_concrete, is_finite_real
+from .compilation import to_device
 from .element import TRI_POINTS, p2_values, physical_p2_gradients
 from .kernel import PowerLaw, as_kernel, span_for
 from .locate import locate
@@ -343,8 +344,8 @@ def _build_recovery(mesh) -> Recovery:
         source.append(el[patch[i]].reshape(-1))
         target.append(np.repeat(at_node[rows], k * 6))
         weights.append(g.reshape(-1, 2))
-    return Recovery(jnp.asarray(np.concatenate(source)), jnp.asarray(np.concatenate(target)),
-                    jnp.asarray(np.concatenate(weights)), mesh.n_nodes)
+    return Recovery(to_device(np.concatenate(source)), to_device(np.concatenate(target)),
+                    to_device(np.concatenate(weights)), mesh.n_nodes)
 
 
 def line_sampling(solution, sampling="default", depths=None, cache=None) -> LineSampling:
@@ -503,7 +504,7 @@ def _mirror_x(X):
 
 def _mirror_metric(C):
     """Mirror symmetry X → −X: C₁₁, C₂₂ even, C₁₂ odd."""
-    flip = jnp.array([[1.0, -1.0], [-1.0, 1.0]])
+    flip = np.array([[1.0, -1.0], [-1.0, 1.0]])
     return jnp.concatenate([C[:, :0:-1] * flip, C], axis=1)
 
 
@@ -512,7 +513,7 @@ def _components(C):
     return jnp.stack([C[..., 0, 0], C[..., 1, 1], C[..., 0, 1]], axis=-1)
 
 
-_CONTRACT = jnp.array([1.0, 1.0, 2.0])
+_CONTRACT = np.array([1.0, 1.0, 2.0])  # numpy: no device array (and no backend) at import
 
 
 def _line_integrals(X, C, Cinv, kernel, span):

@@ -18,10 +18,10 @@ import numbers
 import time
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
 from .assembly import Discretization, discretize
+from .compilation import traced_once
 from .continuation import ContinuationOptions, ContinuationRecord, continuation
 from .energy import hessian_values, hessian_vector_product, residual, strain_margin
 from .errors import SolverError
@@ -35,6 +35,13 @@ from .solution import RidgeSolution, tip_angle
 from .solver_cache import resolve_cache
 
 THIN_LAYER_S = 1e3  # above it a stalled continuation is told about the base-mesh limit
+
+
+# The kernels Newton evaluates, their traced modules kept across processes where the
+# persistent compilation cache is on (tracing three mesh levels is most of a cold solve
+# whose code is cached); the jitted functions themselves are what gets differentiated.
+_RESIDUAL, _HESSIAN, _HVP, _MARGIN = (traced_once(f, static_argnames=("n_full",))
+                                      for f in (residual, hessian_values, hessian_vector_product, strain_margin))
 
 
 def _require_x64() -> None:
@@ -74,16 +81,16 @@ def newton_problem(disc: Discretization, material, s: float, load: float) -> New
     checks_strain = material.checks_admissibility
 
     def res(z):
-        return np.asarray(residual(jnp.asarray(z), a, material, s, load, n_full=nf))
+        return np.asarray(_RESIDUAL(z, a, material, s, load, n_full=nf))
 
     def hess(z):
-        return disc.csr(np.asarray(hessian_values(jnp.asarray(z), a, material, s, n_full=nf)))
+        return disc.csr(np.asarray(_HESSIAN(z, a, material, s, n_full=nf)))
 
     def hvp(z, v):
-        return np.asarray(hessian_vector_product(jnp.asarray(z), jnp.asarray(v), a, material, s, load, n_full=nf))
+        return np.asarray(_HVP(z, v, a, material, s, load, n_full=nf))
 
     def admissible(z):
-        return (not checks_strain) or float(strain_margin(jnp.asarray(z), a, material, n_full=nf)) > 0.0
+        return (not checks_strain) or float(_MARGIN(z, a, material, n_full=nf)) > 0.0
 
     # Surface-tension forces of size s cancel node by node: their round-off sets a floor.
     floor = 1e-14 * (1.0 + s) * np.sqrt(disc.n_dofs)
@@ -432,7 +439,7 @@ def factorization(solution: RidgeSolution, cache=None, backend: str = "auto"):
     disc, z, factor = workspace(solution, cache)
     if factor is None:
         m = solution.material
-        H = disc.csr(np.asarray(hessian_values(jnp.asarray(z), disc.arrays, m, solution.s, n_full=disc.n_full)))
+        H = disc.csr(np.asarray(_HESSIAN(z, disc.arrays, m, solution.s, n_full=disc.n_full)))
         factor = Factorization(H, backend)
         cache.put("factorization", solution, factor)
     return factor

@@ -60,7 +60,8 @@ def key_numbers(sol, res) -> dict:
 
 if figures.in_notebook():
     sol, res = ridge_and_beta(scene, n, QUICK)
-    print(key_numbers(sol, res))
+    numbers = key_numbers(sol, res)
+    print(numbers)
 
 # %% [markdown]
 # The deformed free surface, mirrored to the full ridge (lengths in units of H).

@@ -95,7 +95,8 @@ def draw(res, axes):
 # %%
 if figures.in_notebook():
     res = compute()
-    print(key_numbers(res))
+    numbers = key_numbers(res)
+    print(numbers)
     with plotting.style():
         fig, axes = plotting.subplots(1, 2)
         draw(res, axes)

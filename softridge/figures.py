@@ -617,9 +617,13 @@ def converged(ds, var: str):
 # --------------------------------------------------------------------------- command line of one example
 def in_notebook() -> bool:
     """Whether this runs in a Jupyter kernel (then an example shows its figures inline
-    instead of parsing the kernel's command line)."""
-    return "ipykernel" in sys.modules
+    instead of parsing the kernel's command line).
 
+    A kernel's shell, not an imported ipykernel: a process that drives notebooks (nbclient,
+    as the tests do) imports ipykernel without being one."""
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    return getattr(shell, "kernel", None) is not None
 
 
 

@@ -50,3 +50,104 @@ def solve():
         return cache[key]
 
     return _solve
+
+
+# --------------------------------------------------------------------------- the examples, executed as notebooks
+# Each example runs once per session, as a notebook in a fresh Jupyter kernel (quick mode):
+# tests/test_notebooks.py checks the notebook (no error, its figure inline, the user's
+# matplotlib state kept), tests/test_figures.py the figure and key numbers that the same
+# state saves through `figures.save` (the last step of each example's `main`), so that the
+# examples are computed once, not once as notebooks and again as scripts.
+NOTEBOOK_TIMEOUT = 240  # seconds per notebook (and per cell); the slowest measured 74 s on a loaded 2-core machine
+STATE_CELL = """
+import json, matplotlib
+print("STATE " + json.dumps({"backend": matplotlib.get_backend(),
+                             "rc": {k: str(matplotlib.rcParams[k]) for k in ("font.family", "savefig.dpi",
+                                                                              "font.size", "mathtext.fontset",
+                                                                              "figure.dpi", "xtick.direction")}}))
+"""
+VARIABLES_CELL = """
+import json
+print("VARIABLES " + json.dumps(sorted(k for k in globals() if not k.startswith("_"))))
+"""
+SAVE_CELL = """
+import json
+from softridge import figures as _figures
+_fig = globals().get("fig") or getattr(globals().get("ax"), "figure", None)
+if "numbers" in globals() and _fig is not None:
+    print("SAVED " + json.dumps(_figures.save(_fig, {out!r}, {name!r}, numbers)))
+"""
+ADDED_AFTER = 3  # cells appended: STATE, VARIABLES, SAVE
+
+
+class ExecutedExample:
+    """An example executed as a notebook: the notebook with its outputs (a STATE cell in front
+    and STATE, VARIABLES, SAVE cells behind), its wall time, and where SAVE wrote the figure
+    and numbers (``saved`` is None for an example that leaves no numbers and figure)."""
+
+    def __init__(self, nb, seconds, out, saved):
+        self.nb, self.seconds, self.out, self.saved = nb, seconds, out, saved
+
+
+def _kernel_env(tmp_path_factory):
+    """The kernels' environment: quick mode, the inline backend, and a JAX persistent
+    compilation cache of this session shared by them (softridge's own is off in the tests,
+    above), so that a kernel loads what an earlier one compiled."""
+    from softridge import figures
+
+    env = dict(os.environ)
+    env["JAX_COMPILATION_CACHE_DIR"] = str(tmp_path_factory.mktemp("jax_cache"))
+    env.update({figures.QUICK_ENV: "1",  # read inside the kernel by figures.quick_default()
+                "JAX_PLATFORMS": "cpu",
+                "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS": "0",  # every kernel counts (softridge.compilation)
+                "JAX_PERSISTENT_CACHE_MIN_ENTRY_SIZE_BYTES": "-1"})
+    env.pop("MPLBACKEND", None)  # the kernel's own default: the inline backend
+    return env
+
+
+@pytest.fixture(scope="session")
+def example_notebook(tmp_path_factory):
+    """example_notebook(name) → ExecutedExample, each example executed once per session.
+
+    The kernels share one working folder, as in `softridge figures` and the docs build: a
+    scene solved by one notebook (``out/cache``) is read by the next."""
+    import json
+    import time
+
+    import jupytext
+    import nbclient
+
+    from softridge import figures
+
+    run_dir = tmp_path_factory.mktemp("notebooks")
+    saved_root = tmp_path_factory.mktemp("notebook_figures")
+    env = _kernel_env(tmp_path_factory)
+    done = {}
+
+    def cell(source):
+        return jupytext.reads(source, fmt="py:percent").cells[0]
+
+    # an example by its label (figures.registry, figures.user_examples) or its file's stem
+    named = dict(figures.registry()) | dict(figures.user_examples())
+    label = {path.stem: name for name, path in named.items()}
+
+    def run(name):
+        path = named.get(name, figures.examples_dir() / f"{name}.py")
+        name = label.get(path.stem, path.stem)  # what `main` saves it as
+        if name not in done:
+            nb = jupytext.read(path)
+            nb.cells.insert(0, cell(STATE_CELL))
+            nb.cells += [cell(STATE_CELL), cell(VARIABLES_CELL),
+                         cell(SAVE_CELL.format(out=str(saved_root / name), name=name))]
+            client = nbclient.NotebookClient(nb, timeout=NOTEBOOK_TIMEOUT, kernel_name="python3",
+                                             resources={"metadata": {"path": str(run_dir)}})
+            t0 = time.perf_counter()
+            client.execute(env=env)
+            seconds = time.perf_counter() - t0
+            text = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.get("output_type") == "stream")
+            saved = json.loads(text.split("SAVED ", 1)[1].splitlines()[0]) if "SAVED " in text else None
+            done[name] = ExecutedExample(nb, seconds, saved_root / name, saved)
+        return done[name]
+
+    run.run_dir = run_dir
+    return run

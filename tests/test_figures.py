@@ -1,8 +1,11 @@
 """Every example of examples/ runs in quick mode, writes its figure and numbers, opens as a
 notebook, and its key numbers are those of the physics (not numbers copied from a run).
 
-The examples share one module-scoped sweep cache, so a scene solved for one figure
-(profiles) is reused by the next (hr, beta_lec_n, …), as in `softridge figures`.
+The examples are computed once per session, as notebooks (conftest.py's `example_notebook`,
+whose kernels share a sweep cache as `softridge figures` does): the figure and numbers
+checked here are what the notebook's state saves through `figures.save`, the last step of
+each example's `main`. The runner and the command line (`figures.run_figures`,
+`figures.cli`) run `main` itself for one figure.
 """
 
 import json
@@ -26,17 +29,13 @@ def cache(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory, cache):
-    """run(name) → (output folder, key numbers) of the example in quick mode, once per module."""
-    root = tmp_path_factory.mktemp("figures")
-    done = {}
+def run(example_notebook):
+    """run(name) → (output folder, key numbers) of the example in quick mode, as its notebook saved them."""
 
     def _run(name):
-        if name not in done:
-            module = figures.load_example(name)
-            extra = {"cache_dir": cache} if name in FIGURES else {}
-            done[name] = (root / name, module.main(out=root / name, quick=True, **extra))
-        return done[name]
+        ran = example_notebook(name)
+        assert ran.saved is not None, f"{name}: the notebook left no `numbers` and figure to save"
+        return ran.out, ran.saved
 
     return _run
 
@@ -283,31 +282,9 @@ def test_quick_default_and_example_command_line(tmp_path, monkeypatch, cache):
     assert numbers["n"] == 0.5 and numbers["theta_s"] == 150.0 and (tmp_path / "beta_lec_exp.png").is_file()
 
 
-def test_notebook_cells_run_in_a_kernel_like_namespace(tmp_path, monkeypatch):
-    """Executed cell by cell as Jupyter would (``__name__ == "__main__"``, the kernel's own
-    argv), an example builds its state at the top level with SOFTRIDGE_QUICK=1 and leaves
-    its figure open to be shown inline: nothing is parsed from the kernel's argv, nothing
-    is written (the script's `figures.cli(main)` does not run in a notebook).
-    tests/test_notebooks.py executes every example in a real kernel."""
-    import sys
-    import types
+def test_a_process_that_drives_notebooks_is_not_one():
+    """nbclient (as here) imports ipykernel; only a kernel's shell makes an example show
+    instead of parse its command line (tests/test_notebooks.py runs them in real kernels)."""
+    import ipykernel  # noqa: F401
 
-    import matplotlib.figure
-    import matplotlib.pyplot as plt
-
-    nb = jupytext.read(FIGURES["beta_lec_exp"])
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.setenv(figures.QUICK_ENV, "1")
-    monkeypatch.setattr(sys, "argv", ["ipykernel_launcher.py", "-f", "/tmp/kernel-1234.json"])
-    monkeypatch.setitem(sys.modules, "ipykernel", types.ModuleType("ipykernel"))
-    namespace = {"__name__": "__main__"}
-    for cell in nb.cells:
-        if cell.cell_type == "code":
-            exec(compile(cell.source, "<cell>", "exec"), namespace)
-    try:
-        assert namespace["QUICK"] is True
-        assert isinstance(namespace["fig"], matplotlib.figure.Figure) and plt.fignum_exists(namespace["fig"].number)
-        assert namespace["numbers"]["beta_linear_positive"] and namespace["ds"].sizes["s"] == 40  # quick grid
-        assert not (tmp_path / "out" / "beta_lec_exp" / "beta_lec_exp.png").exists()
-    finally:
-        plt.close(namespace.get("fig"))
+    assert not figures.in_notebook()

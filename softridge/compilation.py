@@ -154,7 +154,9 @@ def traced_once(fun, *, static_argnames: tuple[str, ...] = ()):
     import jax
     import numpy as np
 
-    jitted = jax.jit(fun, static_argnames=static_argnames)
+    # an already jitted ``fun`` is called as it is: its compiled code is shared with every
+    # other caller (a jit around it would compile the same kernel a second time)
+    jitted = fun if hasattr(fun, "lower") else jax.jit(fun, static_argnames=static_argnames)
     loaded: dict = {}  # (structure, shapes, statics) → the callable of its exported module
     name = f"{getattr(fun, '__module__', '')}.{getattr(fun, '__qualname__', repr(fun))}"
 
@@ -206,3 +208,33 @@ def _exported(jitted, name, tree, leaves, statics, directory: Path):
         except OSError:
             pass
     return jax.jit(module.call)
+
+
+def bucket(size: int, per_octave: int = 4) -> int:
+    """The size bucket of ``size``: the smallest m·2^k ≥ size with m in [per_octave, 2·per_octave).
+
+    Arrays padded to their bucket let meshes of similar size share one compiled kernel
+    (a new shape is a new compilation); the padding costs at most 1/per_octave of the
+    size (25 % by default).
+
+    Parameters
+    ----------
+    size : int
+        ≥ 0.
+    per_octave : int
+        Buckets per factor 2.
+
+    Returns
+    -------
+    int
+
+    Example
+    -------
+    >>> [bucket(n) for n in (3, 9, 10, 1000, 1024, 1025)]
+    [4, 10, 10, 1024, 1024, 1280]
+    """
+    if size <= per_octave:
+        return per_octave if size > 0 else 0
+    shift = max(int(size - 1).bit_length() - per_octave.bit_length(), 0)
+    step = 1 << shift
+    return -(-int(size) // step) * step

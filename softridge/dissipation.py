@@ -44,7 +44,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .checks import is_complex, is_concrete, is_finite_real
-from .compilation import to_device
+from .compilation import bucket, to_device
 from .element import TRI_POINTS, p2_values, physical_p2_gradients
 from .kernel import PowerLaw, as_kernel, span_for
 from .locate import locate
@@ -252,7 +252,9 @@ class Recovery:
     weights : ndarray (K, 2)
         ∂F_target/∂u_source: F_ij += u_i[source] · weights_j.
     n_nodes : int
-        Number of mesh nodes (static).
+        Rows of the u it takes (static): the mesh's nodes padded to their size bucket
+        (`compilation.bucket`; K too, with entries of zero weight), so that meshes of
+        similar size share the compiled β kernels.
     """
 
     source: np.ndarray  # (K,) node whose displacement contributes
@@ -265,16 +267,18 @@ class Recovery:
 
         Parameters
         ----------
-        u : jax.Array (n_nodes, 2)
-            Nodal displacements, units of H.
+        u : jax.Array (n, 2)
+            Nodal displacements, units of H: the mesh's nodes (or up to ``n_nodes``, the
+            padding rows zero).
 
         Returns
         -------
-        jax.Array (n_nodes, 2, 2)
+        jax.Array (len(u), 2, 2)
             F = I + ∇u; exact for a quadratic displacement.
         """
         contribution = u[self.source][:, :, None] * self.weights[:, None, :]
-        return jnp.eye(2) + jax.ops.segment_sum(contribution, self.target, num_segments=self.n_nodes)
+        F = jnp.eye(2) + jax.ops.segment_sum(contribution, self.target, num_segments=self.n_nodes)
+        return F[: np.shape(u)[0]]  # the rows of u (the mesh's nodes, or its padded bucket)
 
 
 def _patch_basis(z: np.ndarray, degree: int) -> np.ndarray:
@@ -344,8 +348,113 @@ def _build_recovery(mesh) -> Recovery:
         source.append(el[patch[i]].reshape(-1))
         target.append(np.repeat(at_node[rows], k * 6))
         weights.append(g.reshape(-1, 2))
-    return Recovery(to_device(np.concatenate(source)), to_device(np.concatenate(target)),
-                    to_device(np.concatenate(weights)), mesh.n_nodes)
+    source, target, weights = np.concatenate(source), np.concatenate(target), np.concatenate(weights)
+    pad = bucket(source.size) - source.size  # entries of weight 0 at node 0
+    return Recovery(to_device(np.pad(source, (0, pad))), to_device(np.pad(target, (0, pad))),
+                    to_device(np.pad(weights, ((0, pad), (0, 0)))), bucket(mesh.n_nodes, per_octave=2))
+
+
+@functools.partial(jax.tree_util.register_dataclass, data_fields=["gather"], meta_fields=["size"])
+@dataclasses.dataclass(frozen=True, eq=False)
+class StateDisplacement:
+    """Nodal u from the reduced state z, at the padded sizes of the β kernels.
+
+    For derivatives of β in the state (implicit differentiation): u is a gather of z
+    with zeros appended (`pad`), so pressures, fixed components and padding rows read 0;
+    z and u have the sizes of the mesh's node bucket, so that meshes of similar size
+    share the compiled kernel. Built by `state_displacement`.
+
+    Parameters
+    ----------
+    gather : jax.Array (2·ls.recovery.n_nodes,)
+        Position in the padded z of every displacement component (``size``: the zero).
+    size : int
+        Length of the padded z (static).
+    """
+
+    gather: np.ndarray
+    size: int
+
+    def pad(self, z):
+        """z (n_dofs,) with the zeros that make it ``size + 1`` long (the last one read by fixed components)."""
+        return np.pad(np.asarray(z, float), (0, self.size + 1 - np.size(z)))
+
+    def __call__(self, z_padded):
+        """u (ls.recovery.n_nodes, 2) of a padded state (differentiable)."""
+        return z_padded[self.gather].reshape(-1, 2)
+
+
+def state_displacement(free, n_nodes: int, ls: "LineSampling") -> StateDisplacement:
+    """The `StateDisplacement` of a discretisation's unknowns on the mesh of ``ls``.
+
+    Parameters
+    ----------
+    free : ndarray (n_dofs,)
+        Full-vector index of every unknown (`Discretization.free`): the 2·n_nodes
+        displacement components first, node by node, then the pressures.
+    n_nodes : int
+        The mesh's nodes.
+    ls : LineSampling
+
+    Returns
+    -------
+    StateDisplacement
+    """
+    free = np.asarray(free)
+    size = 3 * ls.recovery.n_nodes  # ≥ the unknowns (2 per node, 1 per vertex): one size per node bucket
+    gather = np.full(2 * ls.recovery.n_nodes, size)
+    moves = free < 2 * n_nodes  # the displacement unknowns
+    gather[free[moves]] = np.flatnonzero(moves)
+    return StateDisplacement(to_device(gather, np.int32), size)
+
+
+def padded_lines(ls: "LineSampling") -> "LineSampling":
+    """``ls`` with its last line repeated up to the size bucket of the line count.
+
+    The repeats have zero Y weight (β is unchanged); the sample lines of different
+    scenes then share the compiled β kernels. A traced ``ls`` is returned as it is.
+
+    Parameters
+    ----------
+    ls : LineSampling
+
+    Returns
+    -------
+    LineSampling
+        With ``bucket(L, 2)`` lines; the first L are those of ``ls``.
+    """
+    n_lines, points = np.shape(ls.X)
+    extra = bucket(n_lines, per_octave=2) - n_lines
+    if extra == 0 or not is_concrete(ls.X):
+        return ls
+    rows = np.concatenate([np.arange(n_lines), np.full(extra, n_lines - 1)])
+
+    def per_line(a):
+        a = np.asarray(a)
+        return to_device(a.reshape((n_lines, points) + a.shape[1:])[rows].reshape((-1,) + a.shape[1:]))
+
+    return dataclasses.replace(ls, depths=to_device(np.asarray(ls.depths)[rows]), X=to_device(np.asarray(ls.X)[rows]),
+                               y_weights=to_device(np.pad(np.asarray(ls.y_weights), ((0, 0), (0, extra)))),
+                               nodes=per_line(ls.nodes), values=per_line(ls.values))
+
+
+def padded_displacement(u, ls: "LineSampling"):
+    """Nodal u with the zero rows that make it the size ``ls.recovery`` takes (its bucket).
+
+    Parameters
+    ----------
+    u : array (n_nodes, 2) or (k, n_nodes, 2)
+    ls : LineSampling
+
+    Returns
+    -------
+    array (…, ls.recovery.n_nodes, 2)
+    """
+    pad = ls.recovery.n_nodes - np.shape(u)[-2]
+    if pad == 0:
+        return u
+    widths = [(0, 0)] * (np.ndim(u) - 2) + [(0, pad), (0, 0)]
+    return np.pad(u, widths) if isinstance(u, np.ndarray) else jnp.pad(u, widths)
 
 
 def line_sampling(solution, sampling="default", depths=None, cache=None) -> LineSampling:
@@ -632,8 +741,9 @@ def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel):
 
     Each field comes with the LineSampling of the same lines on its mesh (`resample`):
     what does not depend on the field (the exponential nodes, or the pair weights of
-    ``method="exact"``) is formed once. Jitted (once per shape and `kernel.span_for`
-    decade of the lines).
+    ``method="exact"``) is formed once. Jitted (once per size bucket of the meshes and
+    of the line count, `padded_displacement` and `padded_lines`, and per
+    `kernel.span_for` decade of the lines).
 
     Parameters
     ----------
@@ -651,7 +761,11 @@ def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel):
     tuple
         The four outputs of `beta_parts`, each with a leading axis over the fields.
     """
-    return _beta_parts_on_meshes(tuple(fields), tuple(samplings), s, gamma_ratio, kernel, span=_span(samplings[0]))
+    fields = tuple(padded_displacement(u, ls) for u, ls in zip(fields, samplings, strict=True))
+    n_lines = np.shape(samplings[0].depths)[0]
+    parts = _beta_parts_on_meshes(fields, tuple(padded_lines(ls) for ls in samplings), s, gamma_ratio, kernel,
+                                  span=_span(samplings[0]))
+    return parts[:3] + (parts[3][:, :n_lines],)
 
 
 @functools.partial(jax.jit, static_argnames=("span",))
@@ -668,7 +782,8 @@ def beta_parts_of_fields(us, ls: LineSampling, s, gamma_ratio, kernel):
     """`beta_parts` of k displacement fields on the same mesh and sampling.
 
     What does not depend on the field is shared (a solution and its coarser-level field
-    for the mesh error cost little more than one); jitted once per mesh size, k and
+    for the mesh error cost little more than one); jitted once per size bucket of the
+    mesh and of the line count (`padded_displacement`, `padded_lines`), k and
     `kernel.span_for` decade of the lines.
 
     Parameters
@@ -685,7 +800,10 @@ def beta_parts_of_fields(us, ls: LineSampling, s, gamma_ratio, kernel):
         The four outputs of `beta_parts`, each with a leading axis of length k (and a
         trailing one over n for an array n).
     """
-    return _beta_parts_of_fields(us, ls, s, gamma_ratio, kernel, span=_span(ls))
+    n_lines = np.shape(ls.depths)[0]
+    parts = _beta_parts_of_fields(padded_displacement(us, ls), padded_lines(ls), s, gamma_ratio, kernel,
+                                  span=_span(ls))
+    return parts[:3] + (parts[3][:, :n_lines],)
 
 
 @functools.partial(jax.jit, static_argnames=("span",))

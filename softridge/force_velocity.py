@@ -39,15 +39,14 @@ import numpy as np
 from . import linear
 from .angles import surface_energy_ratio
 from .checks import finite_number, is_concrete
-from .dissipation import beta_parts_of_fields, line_sampling, sampling_for
-from .energy import hessian_vector_product
+from .dissipation import beta_parts_of_fields, line_sampling, padded_lines, sampling_for, state_displacement
 from .implicit import implicit_gradient
 from .materials import as_material
 from .resolution import get_resolution, mesh_key
 from .rheology import Rheology, check_rheology
-from .ridge import factorization, solution_for, solved, workspace
+from .ridge import solution_for, solved
 from .scene import Scene, as_scene, check_s, check_theta
-from .sensitivity import RidgeResidual, scene_parameters
+from .sensitivity import RidgeResidual, adjoint_parts, scene_parameters
 from .solution import RidgeSolution
 from .solver_cache import resolve_cache
 
@@ -280,11 +279,10 @@ def dissipation_force(scene, rheology, U, *, H, theta_eq=None, solution: RidgeSo
 
 
 # --------------------------------------------------------------------------- derivatives
-@functools.partial(jax.jit, static_argnames=("n_nodes", "n_full"))
-def _delta_cos_vjp(z, free, ls, s, theta_s, rheology, speed, ct, n_nodes, n_full):
+@jax.jit
+def _delta_cos_vjp(z, displacement, ls, s, theta_s, rheology, speed, ct):
     def of(zr, s, theta_s, rheology, speed):
-        u = jnp.zeros(n_full).at[free].set(zr)[: 2 * n_nodes].reshape(n_nodes, 2)
-        return delta_cos_from_displacement(u, ls, s, surface_energy_ratio(theta_s), rheology, speed)[0]
+        return delta_cos_from_displacement(displacement(zr), ls, s, surface_energy_ratio(theta_s), rheology, speed)[0]
 
     value, vjp = jax.vjp(of, z, s, theta_s, rheology, speed)
     return value, vjp(ct)
@@ -323,22 +321,16 @@ def dissipation_gradient(solution: RidgeSolution, rheology, speed, cotangent=Non
     ct = jnp.ones(speed.shape) if cotangent is None else jnp.asarray(cotangent, float)
     smp = sampling_for(solution.resolution, sampling)
     ls = line_sampling(solution, smp, cache=cache)
-    disc, z, _ = workspace(solution, cache)
-    factor = factorization(solution, cache)
+    disc, z, factor, hvp = adjoint_parts(solution, cache)
     sc = solution.scene
+    displacement = state_displacement(disc.free, disc.mesh.n_nodes, ls)
     value, (dz, ds, dtheta, drheo, dspeed) = _delta_cos_vjp(
-        jnp.asarray(z), jnp.asarray(disc.free), ls, jnp.asarray(sc.s, float), jnp.asarray(sc.theta_s, float),
-        rheology, speed, ct, n_nodes=disc.mesh.n_nodes, n_full=disc.n_full)
-    zj = jnp.asarray(z)
-
-    def hvp(v):
-        return np.asarray(hessian_vector_product(zj, jnp.asarray(v), disc.arrays, sc.material, sc.s, sc.gamma_ratio,
-                                                 n_full=disc.n_full))
-
+        displacement.pad(z), displacement, padded_lines(ls), np.float64(sc.s), np.float64(sc.theta_s), rheology,
+        speed, ct)
     params = scene_parameters(solution)
     explicit = {"s": ds, "theta_s": dtheta, "material": jax.tree_util.tree_map(jnp.zeros_like, params["material"])}
     grad, _ = implicit_gradient(RidgeResidual(disc.n_full), z, params, (disc.arrays,), hvp, factor,
-                                np.asarray(dz), explicit)
+                                np.asarray(dz)[: z.size], explicit)
     return np.asarray(value), {"s": float(grad["s"]), "theta_s": float(grad["theta_s"]),
                                "material": jax.tree_util.tree_map(float, grad["material"]),
                                "rheology": jax.tree_util.tree_map(np.asarray, drheo), "speed": np.asarray(dspeed)}

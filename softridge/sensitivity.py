@@ -10,13 +10,12 @@ solution's fixed mesh (what a finite difference of `resolve_ridge` measures).
 from __future__ import annotations
 
 import dataclasses
-import functools
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .dissipation import LineSampling, beta_from_displacement
+from .dissipation import LineSampling, beta_from_displacement, padded_lines, state_displacement
 from .energy import hessian_vector_product, residual
 from .implicit import implicit_gradient
 from .kernel import as_kernel
@@ -44,15 +43,30 @@ def scene_parameters(solution: RidgeSolution) -> dict:
     return {"s": jnp.asarray(sc.s, float), "theta_s": jnp.asarray(sc.theta_s, float), "material": sc.material}
 
 
-def _adjoint_parts(solution: RidgeSolution, cache):
+def adjoint_parts(solution: RidgeSolution, cache):
+    """What an adjoint solve at the equilibrium needs (`implicit.implicit_gradient`).
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+    cache : SolverCache
+
+    Returns
+    -------
+    disc : Discretization
+    z : ndarray (n_dofs,)
+        The equilibrium state.
+    factor : Factorization
+        Of the Hessian there.
+    hvp : callable
+        v ↦ ∂²𝒰/∂z² v at z (numpy in, numpy out).
+    """
     disc, z, _ = workspace(solution, cache)
     factor = factorization(solution, cache)
-    zj = jnp.asarray(z)
     a, nf, sc = disc.arrays, disc.n_full, solution.scene
 
     def hvp(v):
-        return np.asarray(hessian_vector_product(zj, jnp.asarray(v), a, sc.material, sc.s, sc.gamma_ratio,
-                                                 n_full=nf))
+        return np.asarray(hessian_vector_product(z, v, a, sc.material, sc.s, sc.gamma_ratio, n_full=nf))
 
     return disc, z, factor, hvp
 
@@ -77,7 +91,7 @@ def ridge_height_gradient(solution: RidgeSolution, cache=None) -> dict:
         When the adjoint solve fails (a singular Hessian).
     """
     cache = resolve_cache(cache)
-    disc, z, factor, hvp = _adjoint_parts(solution, cache)
+    disc, z, factor, hvp = adjoint_parts(solution, cache)
     e = np.zeros(z.size)
     e[int(disc.arrays.tip_uy)] = 1.0  # h_r = z[tip]: no explicit parameter dependence
     grad, _ = implicit_gradient(RidgeResidual(disc.n_full), z, scene_parameters(solution), (disc.arrays,), hvp,
@@ -85,11 +99,10 @@ def ridge_height_gradient(solution: RidgeSolution, cache=None) -> dict:
     return _floats(grad)
 
 
-@functools.partial(jax.jit, static_argnames=("n_nodes", "n_full"))
-def _beta_value_and_grad(z, free, ls, s, theta_s, kernel, n_nodes, n_full):
+@jax.jit
+def _beta_value_and_grad(z, displacement, ls, s, theta_s, kernel):
     def beta_of(zr, s, theta_s, kernel):
-        u = jnp.zeros(n_full).at[free].set(zr)[: 2 * n_nodes].reshape(n_nodes, 2)
-        return beta_from_displacement(u, ls, s, surface_energy_ratio(theta_s), kernel)
+        return beta_from_displacement(displacement(zr), ls, s, surface_energy_ratio(theta_s), kernel)
 
     return jax.value_and_grad(beta_of, argnums=(0, 1, 2, 3))(z, s, theta_s, kernel)
 
@@ -114,17 +127,18 @@ def beta_value_and_gradient(solution: RidgeSolution, ls: LineSampling, n, cache=
         ``{"s", "theta_s", "n": float, "material": Material of derivatives}``.
     """
     cache = resolve_cache(cache)
-    disc, z, factor, hvp = _adjoint_parts(solution, cache)
+    disc, z, factor, hvp = adjoint_parts(solution, cache)
     sc = solution.scene
     kernel = as_kernel(n)
-    value, grads = _beta_value_and_grad(jnp.asarray(z), jnp.asarray(disc.free), ls, jnp.asarray(sc.s, float),
-                                        jnp.asarray(sc.theta_s, float), kernel, n_nodes=disc.mesh.n_nodes,
-                                        n_full=disc.n_full)
+    displacement = state_displacement(disc.free, disc.mesh.n_nodes, ls)
+    value, grads = _beta_value_and_grad(displacement.pad(z), displacement, padded_lines(ls), np.float64(sc.s),
+                                        np.float64(sc.theta_s), kernel)
     dz, ds, dtheta, dkernel = grads
+    dz = np.asarray(dz)[: z.size]
     explicit = {"s": ds, "theta_s": dtheta,
                 "material": jax.tree_util.tree_map(jnp.zeros_like, scene_parameters(solution)["material"])}
     grad, _ = implicit_gradient(RidgeResidual(disc.n_full), z, scene_parameters(solution), (disc.arrays,), hvp,
-                                factor, np.asarray(dz), explicit)
+                                factor, dz, explicit)
     out = _floats(grad)
     out["n"] = float(dkernel.n)
     return float(value), out

@@ -623,6 +623,7 @@ def _components(C):
 
 
 _CONTRACT = np.array([1.0, 1.0, 2.0])  # numpy: no device array (and no backend) at import
+_CONTRACT.flags.writeable = False
 
 
 def _line_integrals(X, C, Cinv, kernel, span):

@@ -76,17 +76,20 @@ from softridge import figures as _figures
 _fig = globals().get("fig") or getattr(globals().get("ax"), "figure", None)
 if "numbers" in globals() and _fig is not None:
     print("SAVED " + json.dumps(_figures.save(_fig, {out!r}, {name!r}, numbers)))
+elif "result" in globals():  # an example without a figure: the result it shows
+    print("RESULT " + json.dumps(_figures.jsonable(result)))
 """
 ADDED_AFTER = 3  # cells appended: STATE, VARIABLES, SAVE
 
 
 class ExecutedExample:
     """An example executed as a notebook: the notebook with its outputs (a STATE cell in front
-    and STATE, VARIABLES, SAVE cells behind), its wall time, and where SAVE wrote the figure
-    and numbers (``saved`` is None for an example that leaves no numbers and figure)."""
+    and STATE, VARIABLES, SAVE cells behind), its wall time, where SAVE wrote the figure and
+    numbers (``saved`` is None for an example that leaves no numbers and figure), and the
+    ``result`` an example without a figure leaves (else None)."""
 
-    def __init__(self, nb, seconds, out, saved):
-        self.nb, self.seconds, self.out, self.saved = nb, seconds, out, saved
+    def __init__(self, nb, seconds, out, saved, result):
+        self.nb, self.seconds, self.out, self.saved, self.result = nb, seconds, out, saved, result
 
 
 def _kernel_env(tmp_path_factory):
@@ -145,8 +148,9 @@ def example_notebook(tmp_path_factory):
             client.execute(env=env)
             seconds = time.perf_counter() - t0
             text = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.get("output_type") == "stream")
-            saved = json.loads(text.split("SAVED ", 1)[1].splitlines()[0]) if "SAVED " in text else None
-            done[name] = ExecutedExample(nb, seconds, saved_root / name, saved)
+            marked = {mark: json.loads(text.split(mark + " ", 1)[1].splitlines()[0]) if mark + " " in text else None
+                      for mark in ("SAVED", "RESULT")}
+            done[name] = ExecutedExample(nb, seconds, saved_root / name, marked["SAVED"], marked["RESULT"])
         return done[name]
 
     run.run_dir = run_dir

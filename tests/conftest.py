@@ -52,6 +52,23 @@ def solve():
     return _solve
 
 
+@pytest.fixture(scope="session")
+def _session_compilation_cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("worker_jax_cache")
+
+
+@pytest.fixture
+def worker_compilation_cache(monkeypatch, _session_compilation_cache):
+    """Sweep worker processes started by the test share a persistent compilation cache of
+    this session (workers switch it on from $SOFTRIDGE_COMPILATION_CACHE; the test process
+    itself never does, unless the test runs the CLI in-process — those tests do not use
+    this fixture): a later pool loads the kernels an earlier one compiled."""
+    from softridge import compilation
+
+    monkeypatch.setenv(compilation.ENV, str(_session_compilation_cache))
+    return _session_compilation_cache
+
+
 # --------------------------------------------------------------------------- the examples, executed as notebooks
 # Each example runs once per session, as a notebook in a fresh Jupyter kernel (quick mode):
 # tests/test_notebooks.py checks the notebook (no error, its figure inline, the user's

@@ -117,3 +117,40 @@ def test_a_cold_solve_traces_no_newton_kernel_the_first_process_traced(tmp_path,
     assert not kernels & set(runs[1]["traced"]), runs[1]["traced"]
     # and the same numbers to the bit as this process, which has the cache off
     assert {r["ridge_height"] for r in runs} == {solve(1.0, 120.0, "coarse").ridge_height.hex()}
+
+
+def test_bucket_pads_at_most_a_quarter():
+    sizes = np.arange(1, 20_000)
+    buckets = np.array([compilation.bucket(int(n)) for n in sizes])
+    assert (buckets >= sizes).all() and (buckets <= 1.25 * sizes + 3).all()
+    assert len(set(buckets[sizes >= 1000])) <= 4 * 5  # four per factor 2, from 1e3 to 2e4
+    assert compilation.bucket(0) == 0
+
+
+def test_scenes_of_similar_meshes_share_the_compiled_beta_gradient(solve):
+    """Two coarse scenes on different meshes (1 325 and 1 257 nodes, 23 and 19 lines) in one
+    size bucket: the β gradient is traced once. (The pinned β of tests/test_regression.py
+    predate the padding: it changed no number beyond their tolerances.)"""
+    from jax._src import monitoring
+
+    from softridge.dissipation import beta_from_displacement, line_sampling
+    from softridge.sensitivity import beta_value_and_gradient
+
+    sols = [solve(s, 120.0, "coarse") for s in (1.0, 3.1622776601683795)]
+    samplings = [line_sampling(sol, "coarse") for sol in sols]
+    assert sols[0].mesh.n_nodes != sols[1].mesh.n_nodes and samplings[0].X.shape != samplings[1].X.shape
+    traced = []
+
+    def on_duration(event, duration, **kw):
+        if event == "/jax/core/compile/jaxpr_trace_duration" and kw.get("fun_name") == "_beta_value_and_grad":
+            traced.append(1)
+
+    monitoring.register_event_duration_secs_listener(on_duration)
+    try:
+        values = [beta_value_and_gradient(sol, ls, 0.25)[0] for sol, ls in zip(sols, samplings, strict=True)]
+    finally:
+        monitoring.unregister_event_duration_listener(on_duration)
+    assert len(traced) <= 1, traced
+    for sol, ls, value in zip(sols, samplings, values, strict=True):
+        direct = float(beta_from_displacement(sol.displacement, ls, sol.s, sol.scene.gamma_ratio, 0.25))
+        assert value == pytest.approx(direct, rel=1e-12)

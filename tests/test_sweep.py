@@ -303,7 +303,7 @@ def test_an_interrupted_sweep_resumes_without_recomputing(tmp_path):
     assert np.all(ds.converged.values == 1) and np.all(np.isfinite(ds.beta.values))
 
 
-def test_processes_and_a_dask_local_cluster_give_the_same_numbers(cached, tmp_path):
+def test_processes_and_a_dask_local_cluster_give_the_same_numbers(cached, tmp_path, worker_compilation_cache):
     distributed = pytest.importorskip("distributed")
     _, ds = cached
     two = softridge.sweep(S, THETA, n=NS, resolution="coarse", workers=2, progress=False)

@@ -1,4 +1,4 @@
-"""The tip law of Fig. asymptotics as R → 0: ε/ε_asym at Φ = −2 against R, three tip resolutions.
+"""The tip law of Fig. 8 as R → 0: ε/ε_asym at Φ = −2 against R, three tip resolutions.
 
 Run: `.venv/bin/python benchmarks/bench_tip.py [--quick]` (part of `make bench`).
 

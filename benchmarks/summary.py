@@ -189,7 +189,7 @@ def main() -> str:
     tipd = _load("tip.json")
     if tipd:
         sc, tg = tipd["scene"], tipd["targets"]
-        lines += ["## The tip law as R → 0 (Fig. asymptotics, eq. (34))", "",
+        lines += ["## The tip law as R → 0 (Fig. 8, eq. (34))", "",
                   f"θ_S = {sc['theta_s']:g}°, s = {sc['s']:g}, {sc['model']}, Φ = {sc['Phi']:g}: ε/ε_asym "
                   f"({tipd['estimator']}) against R from the smallest resolved R to 1e-2 γ_s/G, fitted by "
                   "A (1 + c R^κ); uncertainty of A: " + tipd["uncertainty"] + ". Targets: |A − 1| ≤ "

@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Dissipation at large deformation: the tables behind Figs. beta_lec_n, beta_min, beta_gent
+# # Dissipation at large deformation: the tables behind Figs. 9, 10 and 13
 #
 # For θ_S = 120° and 82.8° (and the thick-layer limit at several θ_S) this computes
 # β(s)/β̂_∞ for n ∈ {0.1, 0.25, 0.5, 0.75} from one static solve per scene (eq. (29)),
@@ -38,7 +38,7 @@ softridge.enable_x64()  # float64: the library never changes JAX flags on import
 QUICK = figures.quick_default()  # from $SOFTRIDGE_QUICK; set True here for coarse meshes, one n, one θ_S, three s
 
 # The full tables, and the quick ones: scenes of the figures' quick grids (figures.S_QUICK,
-# S_GENT_QUICK, the thick layer of Fig. beta_min), so that a kernel that runs after the
+# S_GENT_QUICK, the thick layer of Fig. 10), so that a kernel that runs after the
 # figures finds their meshes' compiled kernels in JAX's persistent cache.
 FULL = {"resolution": "default", "ns": (0.1, 0.25, 0.5, 0.75), "thetas": (120.0, 82.8),
         "s_values": (0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0),

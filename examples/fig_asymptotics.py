@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Fig. asymptotics — dissipation density at the tip against eq. (34)
+# # Fig. 8 (`asymptotics`) — dissipation density at the tip against eq. (34)
 #
 # Close to the contact line the static ridge is the fold map of a half-space,
 # (r, φ) = (R/√b, b(Φ + π/2) − π/2) with b = θ_S/π, and the travelling-wave dissipation

@@ -12,13 +12,13 @@
 # ---
 
 # %% [markdown]
-# # Fig. beta_gent — finite extensibility makes β vanish for thin layers
+# # Fig. 13 (`beta_gent`) — finite extensibility makes β vanish for thin layers
 #
 # With the Gent solid (eq. (36)) the metric tensors in eq. (29), and their derivatives,
 # stay bounded however thin the layer, so β is bounded by the prefactor of eq. (29):
 # β ≲ (γ_s/GH)^{n−1} (eq. (37)) → 0 as H → 0, unlike the Neo-Hookean solid and linear
 # theory, which keep a minimum. θ_S = 120°, n = 0.25; β/β_∞ against HG/γ_s as in
-# Fig. beta_lec (β_∞: Neo-Hookean at s = 0.01; Gent and Neo-Hookean coincide for thick
+# Fig. 11 (β_∞: Neo-Hookean at s = 0.01; Gent and Neo-Hookean coincide for thick
 # layers). The triangle is the power law (HG/γ_s)^{1−n} of eq. (37).
 #
 # Run top to bottom in Jupyter (the figure appears inline), or as a script

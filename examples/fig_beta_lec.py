@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Fig. beta_lec — β/β_∞ against the thickness HG/γ_s: linear and large deformation
+# # Fig. 11 (`beta_lec`) — β/β_∞ against the thickness HG/γ_s: linear and large deformation
 #
 # The dissipation factor normalised by its thick-layer value, as experiments use β_∞ as
 # a fitting parameter, against HG/γ_s = 1/s (the inverse of the earlier figures' axis).
@@ -25,7 +25,7 @@
 #   thickest layer.
 #
 # Large deformation lowers the minimum, closer to experiments, but neither curve falls
-# to zero for thin layers as the data suggest (Fig. beta_gent takes this up). Run top to
+# to zero for thin layers as the data suggest (Fig. 13 takes this up). Run top to
 # bottom in Jupyter (the figure appears inline), or as a script
 # (`python examples/fig_beta_lec.py --help`), which writes `beta_lec.png`, `.pdf` and
 # `.json`.

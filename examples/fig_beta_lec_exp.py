@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Fig. beta_lec_exp — β(H) of linear viscoelastic theory (and data, if you have them)
+# # Fig. 2 (`beta_lec_exp`) — β(H) of linear viscoelastic theory (and data, if you have them)
 #
 # The dissipation per unit length of contact line is 𝒟/(γU) = β(H) (U/U*)ⁿ
 # (eq. (1)). Small-deformation theory gives β̂ as one integral over the elastic kernel

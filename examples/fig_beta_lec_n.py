@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Fig. beta_lec_n — β/β̂_∞ against s for several n, three solid angles
+# # Fig. 9 (`beta_lec_n`) — β/β̂_∞ against s for several n, three solid angles
 #
 # The dissipation factor β of the translated static ridge (eq. (29), symbols)
 # against linear theory β̂ (eq. (30), lines), both normalised by the half-space value

@@ -12,10 +12,10 @@
 # ---
 
 # %% [markdown]
-# # Fig. beta_min — thick-layer limit β_∞ and minimum β_min
+# # Fig. 10 (`beta_min`) — thick-layer limit β_∞ and minimum β_min
 #
 # * **(a)** β_∞/β̂_∞ against θ_S for several n: the large-deformation dissipation of
-#   thick layers (s = γ_s/GH = 0.01, on the plateau of Fig. beta_lec_n) over the
+#   thick layers (s = γ_s/GH = 0.01, on the plateau of Fig. 9) over the
 #   half-space value of linear theory β̂_∞ = (γ/γ_s) n 2^{n−1}/cos(nπ/2) (after
 #   eq. (30)). It tends to 1 as θ_S → 180° and grows as the ridge sharpens.
 # * **(b)** β_min, the minimum of β(s) (eq. (29)) over the layer thickness, against n
@@ -43,7 +43,7 @@ FIGURE = "beta_min"  # the paper's figure this script draws (softridge figures r
 softridge.enable_x64()  # float64: the library never changes JAX flags on import
 QUICK = figures.quick_default()  # from $SOFTRIDGE_QUICK; set True here for coarse meshes, few s, θ_S and n
 OUT = "out/beta_min"  # the sweeps' cache of solves is out/cache, shared by all figures
-THICK = 0.01  # s of the thick-layer plateau (β within its error of β_∞ there, Fig. beta_lec_n)
+THICK = 0.01  # s of the thick-layer plateau (β within its error of β_∞ there, Fig. 9)
 
 
 # %% [markdown]

@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Fig. dissipation — power density α below a moving ridge
+# # Fig. 6 (`dissipation`) — power density α below a moving ridge
 #
 # The static ridge (θ_S = 120°, γ_s/GH = 1) is translated to the right at speed U. The
 # dimensionless power density α of eq. (26) follows from the travelling-wave form
@@ -48,7 +48,7 @@ QUICK = figures.quick_default()  # from $SOFTRIDGE_QUICK; set True here for a co
 OUT = "out/dissipation"  # the solve is cached in out/cache, shared by all figures
 
 # %% [markdown]
-# The static ridge, cached on disk (the same scene as Fig. schematic's, at the mode's
+# The static ridge, cached on disk (the same scene as Fig. 3's, at the mode's
 # resolution).
 
 # %%

@@ -12,9 +12,9 @@
 # ---
 
 # %% [markdown]
-# # Fig. dissipation2 — reversible power and dissipation density
+# # Fig. 7 (`dissipation2`) — reversible power and dissipation density
 #
-# The viscoelastic power density α of Fig. dissipation (b) (θ_S = 120°, γ_s/GH = 1,
+# The viscoelastic power density α of Fig. 6 (b) (θ_S = 120°, γ_s/GH = 1,
 # n = 0.25) split as in eq. (14), P = D𝒲/Dt + ε:
 #
 # * **(a)** the reversible part D𝒲/Dt, from the conformation energy 𝒲 = ½ g_ij σ^{ij}

@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Fig. hr — ridge height against s = γ_s/(GH) for several θ_S
+# # Fig. 5 (`hr`) — ridge height against s = γ_s/(GH) for several θ_S
 #
 # The ridge height h_r (vertical displacement of the contact line) scaled by γ_s/γ,
 # i.e. h_r γ_s/(γH), collapses the Neo-Hookean results for all solid angles θ_S. Two

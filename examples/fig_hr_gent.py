@@ -12,13 +12,13 @@
 # ---
 
 # %% [markdown]
-# # Fig. hr_gent — finite extensibility bounds the ridge
+# # Fig. 12 (`hr_gent`) — finite extensibility bounds the ridge
 #
 # The Gent solid (eq. (36)) limits the strain invariant I = tr(F·Fᵀ) − 2 to I < I_m
 # (maximum uniaxial stretch λ_m with I_m = λ_m² + λ_m⁻² − 2) and tends to the
 # Neo-Hookean solid (eq. (2)) for I ≪ I_m. θ_S = 120° (γ/γ_s = 1).
 #
-# * **(a)** h_r γ_s/(γH) against s = γ_s/(GH), as in Fig. hr, for several I_m: only thin
+# * **(a)** h_r γ_s/(γH) against s = γ_s/(GH), as in Fig. 5, for several I_m: only thin
 #   layers feel the limit, where the ridge height saturates and the 1/4 law of
 #   eq. (5) (triangle) breaks down; the smaller I_m, the lower the ridge.
 # * **(b)** the surface profiles at γ_s/GH = 3.16 × 10².
@@ -47,7 +47,7 @@ S_PROFILE = float(10.0**2.5)  # γ_s/GH = 3.16e2 of panel (b)
 
 
 # %% [markdown]
-# A Gent sweep over (s, I_m) and a Neo-Hookean one over s (shared with Fig. hr through
+# A Gent sweep over (s, I_m) and a Neo-Hookean one over s (shared with Fig. 5 through
 # the cache); `profile_x`, `profile_y` hold the free surface in units of H.
 
 # %%

@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Fig. profiles — free-surface profiles from thick to thin layers
+# # Fig. 4 (`profiles`) — free-surface profiles from thick to thin layers
 #
 # Static ridges (Neo-Hookean, eq. (2); θ_S = 120°, γ/γ_s = 1) for a range of
 # s = γ_s/(GH), coloured by s (colour bar, log scale):

@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Fig. schematic — the wetting ridge and its mesh
+# # Fig. 3 (`schematic`) — the wetting ridge and its mesh
 #
 # A static solution of the energy minimisation of eq. (3): an incompressible
 # Neo-Hookean layer (eq. (2)) of thickness H on a rigid base, pulled up at the contact

@@ -39,6 +39,7 @@ from . import plotting
 # ``EXAMPLE = "<name>"``): the registry is read from the examples folder, not kept here.
 PAPER_FIGURES = ("beta_lec_exp", "schematic", "profiles", "hr", "dissipation", "dissipation2", "asymptotics",
                  "beta_lec_n", "beta_min", "beta_lec", "hr_gent", "beta_gent")
+FIRST_COMPUTED_FIGURE = 2  # the paper's Fig. 1 is a drawing (fig:sketch); its computed figures follow in this order
 EXAMPLES_ENV = "SOFTRIDGE_EXAMPLES"  # overrides where the examples folder is
 QUICK_ENV = "SOFTRIDGE_QUICK"
 
@@ -112,6 +113,17 @@ def gamma_ratio(theta_s):
 
 
 # --------------------------------------------------------------------------- locating and running examples
+def figure_number(label: str) -> int:
+    """The number the paper prints for its figure ``label`` (a name of `PAPER_FIGURES`).
+
+    Example
+    -------
+    >>> figure_number("hr")
+    5
+    """
+    return PAPER_FIGURES.index(label) + FIRST_COMPUTED_FIGURE
+
+
 def examples_dir(folder=None) -> Path:
     """The folder of example scripts.
 

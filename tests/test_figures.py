@@ -76,6 +76,9 @@ def test_pinned_labels_are_the_papers():
         pytest.skip(f"the paper's source is not beside this checkout ({tex}); PAPER_LABELS is checked without it")
     labels = re.findall(r"\\label\{fig:(\w+)\}", tex.read_text())
     assert tuple(x for x in labels if x != "sketch") == PAPER_LABELS
+    # one label per figure, the sketch first: the printed numbers figures.figure_number gives
+    assert labels[0] == "sketch" and len(labels) == tex.read_text().count("\\begin{figure")
+    assert [figures.figure_number(x) for x in PAPER_LABELS] == list(range(2, 2 + len(PAPER_LABELS)))
 
 
 @pytest.mark.parametrize("name", list(EXAMPLES))
@@ -88,8 +91,8 @@ def test_example_is_a_percent_notebook(name):
     assert sum(c.cell_type == "code" for c in nb.cells) >= 2 and markdown.startswith("# ")
     assert "def main(" in code and "softridge.enable_x64()" in code and '__name__ == "__main__"' in code
     assert re.search(r"eq\. \(?\w+", markdown), "markdown cells should cite the paper's equations"
-    if name in FIGURES:
-        assert f"Fig. {name}" in markdown
+    if name in FIGURES:  # cited as the paper prints it, its label beside it for `softridge figures --only`
+        assert markdown.startswith(f"# Fig. {figures.figure_number(name)} (`{name}`) — ")
 
 
 @pytest.mark.parametrize("name", list(EXAMPLES))

@@ -126,3 +126,11 @@ def test_example_cites_equations_by_the_papers_numbers(name):
     text = (figures.examples_dir() / f"{name}.py").read_text(encoding="utf-8")
     labels = re.findall(r"\beqs?\.\s*\(?(?![0-9])\w+", text)
     assert not labels, f"{name}: equations cited by label: {labels}"
+
+
+@pytest.mark.parametrize("name", _examples())
+def test_example_cites_figures_by_the_papers_numbers(name):
+    """ "Fig. 5", as the paper prints it, never its label ("Fig. hr")."""
+    text = (figures.examples_dir() / f"{name}.py").read_text(encoding="utf-8")
+    labels = re.findall(r"\bFigs?\.\s*(?![0-9])\w+", text)
+    assert not labels, f"{name}: figures cited by label: {labels}"

@@ -17,6 +17,7 @@ directory, ``off`` → no persistent cache.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import os
@@ -129,8 +130,9 @@ def traced_once(fun, *, static_argnames: tuple[str, ...] = ()):
     (`jax.export`) into ``<cache>/softridge-exported``; later processes load it instead
     of tracing and lowering ``fun`` again, and find its compiled code in the cache. The
     wrapper is for evaluation only (its exported module is not differentiated): keep
-    ``fun`` itself for `jax.grad` and friends. With the cache off, or when a file cannot
-    be read or written, it is ``jax.jit(fun)``.
+    ``fun`` itself for `jax.grad` and friends. With the cache off, or where ``fun``
+    cannot be exported, it is ``jax.jit(fun)``; a damaged file is exported again, and
+    where none can be written the module serves this process only.
 
     Parameters
     ----------
@@ -200,13 +202,14 @@ def _exported(jitted, name, tree, leaves, statics, directory: Path):
             data = module.serialize()
         except Exception:  # nothing to keep (or no flatbuffers): the plain jit
             return flat
+        part = path.with_suffix(f".{os.getpid()}.part")
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
-            part = path.with_suffix(f".{os.getpid()}.part")
             part.write_bytes(data)
             os.replace(part, path)  # a reader sees the whole file or none
-        except OSError:
-            pass
+        except OSError:  # read-only or full: nothing kept, nothing left half-written
+            with contextlib.suppress(OSError):
+                part.unlink()
     return jax.jit(module.call)
 
 

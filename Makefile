@@ -13,11 +13,13 @@ $(BIN)/softridge: pyproject.toml
 run: $(BIN)/softridge
 	$(BIN)/softridge ridge --s 1 --theta 120 --out out/ridge
 
-# Everything CI checks: lint; the tests (every example executed as a notebook); the
-# documentation site, which shows those executed notebooks instead of running the examples
-# again; then the site opened in headless Chromium (tests/test_docs.py).
+# Everything CI checks: lint; the tests (every example executed as a notebook), on two
+# pytest-xdist workers (a module, and the three modules sharing the executed examples, stay
+# on one worker: tests/conftest.py); the documentation site, which shows those executed
+# notebooks instead of running the examples again; then the site opened in headless
+# Chromium (tests/test_docs.py).
 test: lint browser
-	$(BIN)/python -m pytest -q --ignore=tests/test_docs.py
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup --ignore=tests/test_docs.py
 	$(MAKE) --no-print-directory docs
 	$(BIN)/python -m pytest -q tests/test_docs.py
 

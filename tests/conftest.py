@@ -13,6 +13,18 @@ os.environ["SOFTRIDGE_COMPILATION_CACHE"] = "off"
 jax.config.update("jax_enable_x64", True)
 
 
+# With pytest-xdist (`make test` runs two workers), a module's tests stay on one worker (its
+# module-scoped fixtures are built once), and the three modules that share the executed
+# examples (`example_notebook`) stay together, so each example still runs once.
+SHARING_EXAMPLES = {"test_examples", "test_figures", "test_notebooks"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        module = item.module.__name__.rsplit(".", 1)[-1]
+        item.add_marker(pytest.mark.xdist_group("examples" if module in SHARING_EXAMPLES else module))
+
+
 MAPPING_LIMIT = 30_000  # of the kernel's vm.max_map_count = 65,530
 
 

@@ -38,6 +38,7 @@ browser:
 bench: $(BIN)/softridge
 	$(BIN)/python benchmarks/bench_ridge.py
 	$(BIN)/python benchmarks/bench_cold.py
+	$(BIN)/python benchmarks/bench_linsolve.py
 	$(BIN)/python benchmarks/bench_linear.py
 	$(BIN)/python benchmarks/bench_beta.py
 	$(BIN)/python benchmarks/bench_gradients.py

@@ -32,10 +32,37 @@ def _best(f, repeats=3):
     return min(times), out
 
 
-def main() -> dict:
+def _time_solvers(A, b, pypardiso) -> list[dict]:
+    """(solver, factor_s, solve_s, relative_residual) of each solver on A x = b."""
     import scipy.sparse as sp
     import scipy.sparse.linalg as spla
 
+    def superlu():
+        lu = spla.splu(A.tocsc(), permc_spec="COLAMD")
+        return lambda: lu.solve(b)
+
+    def pardiso(mtype):
+        def factor():
+            solver = pypardiso.PyPardisoSolver(mtype=mtype)
+            solver.set_iparm(1, 1)
+            M = A if mtype == 11 else sp.triu(A, format="csr")  # symmetric: the upper triangle
+            solver.factorize(M)
+            return lambda: solver.solve(M, b)
+        return factor
+
+    cases = {"superlu (COLAMD)": superlu}
+    if pypardiso is not None:
+        cases |= {f"pardiso mtype {m}": pardiso(m) for m in (11, -2)}
+    rows = []
+    for name, factor in cases.items():
+        t_factor, solve = _best(factor)
+        t_solve, x = _best(solve)
+        rows.append({"solver": name, "factor_s": t_factor, "solve_s": t_solve,
+                     "relative_residual": float(np.linalg.norm(A @ x - b) / np.linalg.norm(b))})
+    return rows
+
+
+def main() -> dict:
     import softridge
     from softridge.ridge import newton_problem, workspace
 
@@ -50,28 +77,10 @@ def main() -> dict:
         disc, z, _ = workspace(sol)
         A = newton_problem(disc, sol.scene.material, sol.s, sol.scene.gamma_ratio).hessian(z)  # at the equilibrium
         b = np.random.default_rng(0).standard_normal(A.shape[0])
-        cases = {"superlu (COLAMD)": lambda: spla.splu(A.tocsc(), permc_spec="COLAMD")}
-        if pypardiso is not None:
-            for mtype in (11, -2):
-                def factor(mtype=mtype):
-                    solver = pypardiso.PyPardisoSolver(mtype=mtype)
-                    solver.set_iparm(1, 1)
-                    M = A if mtype == 11 else sp.triu(A, format="csr")  # symmetric: the upper triangle
-                    solver.factorize(M)
-                    return solver, M
-                cases[f"pardiso mtype {mtype}"] = factor
-        for name, factor in cases.items():
-            t_factor, f = _best(factor)
-            if name.startswith("superlu"):
-                t_solve, x = _best(lambda f=f: f.solve(b))
-            else:
-                solver, M = f
-                t_solve, x = _best(lambda solver=solver, M=M: solver.solve(M, b))
-            rows.append({"resolution": resolution, "dofs": int(A.shape[0]), "nonzeros": int(A.nnz), "solver": name,
-                         "factor_s": t_factor, "solve_s": t_solve,
-                         "relative_residual": float(np.linalg.norm(A @ x - b) / np.linalg.norm(b))})
-            print(f"{resolution:8s} {A.shape[0]:6d} DOFs  {name:18s} factor {t_factor:7.3f} s  solve {t_solve:6.3f} s  "
-                  f"residual {rows[-1]['relative_residual']:.1e}", flush=True)
+        for r in _time_solvers(A, b, pypardiso):
+            rows.append({"resolution": resolution, "dofs": int(A.shape[0]), "nonzeros": int(A.nnz)} | r)
+            print(f"{resolution:8s} {A.shape[0]:6d} DOFs  {r['solver']:18s} factor {r['factor_s']:7.3f} s  "
+                  f"solve {r['solve_s']:6.3f} s  residual {r['relative_residual']:.1e}", flush=True)
     out = {"scene": {"s": 1.0, "theta_s": 120.0}, "machine": machine(), "rows": rows}
     path = HERE / "results" / "linsolve.json"
     path.write_text(json.dumps(out, indent=1))

@@ -186,6 +186,19 @@ def main() -> str:
             lines.append(f"| {state} | {x['import_s']:.2f} | {x['compiles']} | {x['compile_s']:.2f} | "
                          f"{x['cache_hits']} | {x['solve_s']:.2f} | {x['cli_median_s']:.2f} |")
         lines.append("")
+    ls = _load("linsolve.json")
+    if ls:
+        sc = ls["scene"]
+        lines += ["## Sparse factorisation of the Hessian", "",
+                  f"θ_S = {sc['theta_s']:g}°, s = {sc['s']:g}, the Hessian at the equilibrium; best of 3. "
+                  "PARDISO rows need the optional `softridge[pardiso]` (mtype −2, symmetric indefinite, is "
+                  "what `linsolve.Factorization` uses; 11 is the nonsymmetric mode). Newton uses the "
+                  "factorisation as the preconditioner of GMRES, so the solve time counts as often as "
+                  "the iterations.", "",
+                  "| resolution | DOFs | solver | factor [s] | solve [s] | ‖Ax − b‖/‖b‖ |", "|---|---|---|---|---|---|"]
+        lines += [f"| {r['resolution']} | {r['dofs']} | {r['solver']} | {r['factor_s']:.3f} | {r['solve_s']:.3f} | "
+                  f"{r['relative_residual']:.1e} |" for r in ls["rows"]]
+        lines.append("")
     tipd = _load("tip.json")
     if tipd:
         sc, tg = tipd["scene"], tipd["targets"]

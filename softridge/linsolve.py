@@ -53,8 +53,8 @@ class Factorization:
             if solver is not None:
                 self.backend = "pardiso"
                 self._solver = solver
-                self._A = A
-                solver.factorize(A)
+                self._A = sp.triu(A, format="csr")  # the Hessian is symmetric: its upper triangle
+                solver.factorize(self._A)
                 return
             if backend == "pardiso":
                 raise ImportError("backend='pardiso' needs the optional package pypardiso")
@@ -129,6 +129,9 @@ def _pardiso_solver():
         import pypardiso  # optional
     except ImportError:
         return None
-    solver = pypardiso.PyPardisoSolver(mtype=11)  # real nonsymmetric: robust for the saddle point
+    # real symmetric indefinite (the saddle point's Hessian): on the Hessian at (1, 120°) its
+    # relative residual matches SuperLU's, where the nonsymmetric mode 11 lost 2–4 digits
+    # (benchmarks/bench_linsolve.py)
+    solver = pypardiso.PyPardisoSolver(mtype=-2)
     solver.set_iparm(1, 1)
     return solver

@@ -210,6 +210,7 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
     T["residual"] += time.perf_counter() - t0
     tol = options.rtol * problem.force_scale + problem.residual_floor
     last_step = np.inf
+    inexact = options.reuse_factorization
     if not np.all(np.isfinite(r)):
         st.message = "residual is not finite at the initial state"
         return z, st, factor
@@ -250,7 +251,7 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
         # --- step: preconditioned Krylov with an old factorisation, else a fresh one;
         # if the inexact step fails the line search, retry once with a fresh factorisation.
         accepted = False
-        for fresh in ((False, True) if factor is not None and options.reuse_factorization else (True,)):
+        for fresh in ((False, True) if factor is not None and inexact else (True,)):
             if fresh:
                 t0 = time.perf_counter()
                 H = problem.hessian(z)
@@ -266,10 +267,15 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
             else:
                 dz = _krylov_step(problem, z, r, rnorm, factor, options, st)
                 if dz is None:
+                    inexact = False
                     continue
             alpha, trial, r_trial, accepted = _line_search(problem, z, dz, r, rnorm, tol, options, st)
             if accepted:
                 break
+            # An inexact step that failed shows the old factorisation is too far from this
+            # run's states (strongly nonlinear thin layers): the rest of the run factorises
+            # afresh rather than paying a failed GMRES solve before each factorisation.
+            inexact = False
         if not accepted:
             st.message = "line search failed: no step length reduces the residual"
             return z, st, factor

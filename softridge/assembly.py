@@ -12,13 +12,14 @@ symmetry axis X = 0 with u_X = 0, free surface Y = 1 free.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import NamedTuple
 
 import jax.numpy as jnp
 import numpy as np
 import scipy.sparse as sp
 
-from .compilation import to_device
+from .compilation import bucket, bucket_following, to_device
 from .element import (
     EDGE_POINTS,
     EDGE_WEIGHTS,
@@ -88,6 +89,11 @@ class Discretization:
     def n_dofs(self) -> int:
         """Number of unknowns (the length of the reduced vector z)."""
         return int(self.free.size)
+
+    @functools.cached_property
+    def bucketed(self) -> "BucketedArrays":
+        """These arrays padded to size buckets (`bucketed_arrays`), built on first use."""
+        return bucketed_arrays(self)
 
     def reduce(self, u: np.ndarray, p: np.ndarray) -> np.ndarray:
         """Nodal fields → the reduced vector z (the constrained components are dropped).
@@ -248,3 +254,118 @@ def discretize(mesh: Mesh) -> Discretization:
         csr_indices=csr_indices,
         csr_indptr=csr_indptr,
     )
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class BucketedArrays:
+    """A discretisation's arrays padded to size buckets, for the Newton kernels.
+
+    A jitted kernel compiles once per array shape: padding every size (elements,
+    surface edges, unknowns, the full vector, Hessian entries and slots) up to its
+    `softridge.compilation.bucket` lets the meshes of neighbouring scenes, whose sizes
+    differ by a few per cent, share one compiled kernel. The padding changes no value:
+    padded elements have zero quadrature weights and gradients, padded surface edges
+    are straight unit edges at rest (zero energy), and every padded index points at a
+    spare slot of the full vector beyond the real ones, which no real element reads.
+    Kernel outputs are cut back to the real sizes by the caller (`pad` the state in,
+    the first ``n_dofs`` residual rows and ``nnz`` Hessian values out).
+
+    Parameters
+    ----------
+    arrays : MeshArrays
+        The padded arrays.
+    n_full : int
+        The padded length of the full vector (static argument of the kernels).
+    n_dofs : int
+        The real number of unknowns.
+    nnz : int
+        The real number of Hessian slots.
+    size : int
+        The padded length of z.
+    """
+
+    arrays: MeshArrays
+    n_full: int
+    n_dofs: int
+    nnz: int
+    size: int
+
+    def pad(self, z: np.ndarray) -> np.ndarray:
+        """z (n_dofs,) with zeros appended up to the padded length.
+
+        Parameters
+        ----------
+        z : ndarray (n_dofs,)
+
+        Returns
+        -------
+        ndarray (size,)
+        """
+        out = np.zeros(self.size)
+        out[: self.n_dofs] = z
+        return out
+
+
+# Sizes per element of the scene meshes (largest over the presets' levels, s = 1e-2 … 1e4):
+# unknowns 4.83, full vector 5.58, Hessian slots 131.9.
+DOFS_PER_ELEMENT = 4.9
+FULL_PER_ELEMENT = 5.6
+SLOTS_PER_ELEMENT = 133.0
+
+
+def bucketed_arrays(disc: Discretization) -> BucketedArrays:
+    """The arrays of ``disc`` padded to size buckets (see `BucketedArrays`).
+
+    Parameters
+    ----------
+    disc : Discretization
+
+    Returns
+    -------
+    BucketedArrays
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from softridge.mesh import graded_mesh
+    >>> disc = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])))
+    >>> b = disc.bucketed
+    >>> (b.n_dofs, b.size, b.n_full), b.arrays.elem_u.shape
+    ((327, 392, 448), (80, 12))
+    """
+    a = disc.arrays
+    n, n_full = disc.n_dofs, disc.n_full
+    ne, ns = a.elem_u.shape[0], a.edge_u.shape[0]
+    nnz = a.csr_indices.shape[0]
+    # The element count picks the bucket; the other sizes follow it in proportion (with
+    # the largest ratio the scene meshes show), so that the meshes of one bucket share
+    # every padded shape, not only some of them. A size beyond its share gets its own.
+    ne_b, ns_b = bucket(ne), bucket(ns, per_octave=2)
+    n_b = bucket_following(n, ne_b, DOFS_PER_ELEMENT)
+    full_b = bucket_following(n_full + 1, ne_b, FULL_PER_ELEMENT)
+    spare = full_b - 1  # a full-vector slot that only padding reads and writes
+    nnz_b = bucket_following(nnz + 1, ne_b, SLOTS_PER_ELEMENT)
+    keep_b = 225 * ne_b + 36 * ns_b  # at most every entry of every element and edge block
+
+    def grow(x, rows, fill):
+        x = np.asarray(x)
+        pad = np.full((rows - x.shape[0],) + x.shape[1:], fill, dtype=x.dtype)
+        return np.concatenate([x, pad])
+
+    # Hessian entries are numbered over all element blocks (15×15) then all edge blocks
+    # (6×6): the edge entries move by the padded elements' blocks.
+    keep = np.asarray(a.hess_keep).astype(np.int64)
+    keep = np.where(keep < 225 * ne, keep, keep + 225 * (ne_b - ne))
+    arrays = a._replace(
+        elem_u=to_device(grow(a.elem_u, ne_b, spare), np.int32),
+        elem_p=to_device(grow(a.elem_p, ne_b, spare), np.int32),
+        grad_N=to_device(grow(a.grad_N, ne_b, 0.0)),
+        weights=to_device(grow(a.weights, ne_b, 0.0)),
+        edge_u=to_device(grow(a.edge_u, ns_b, spare), np.int32),
+        edge_dX=to_device(grow(a.edge_dX, ns_b, 1.0)),
+        free=to_device(grow(a.free, n_b, spare), np.int32),
+        hess_keep=to_device(grow(keep, keep_b, 0), np.int32),
+        hess_slot=to_device(grow(a.hess_slot, keep_b, nnz_b - 1), np.int32),
+        csr_indices=to_device(grow(a.csr_indices, nnz_b, 0), np.int32),
+    )
+    return BucketedArrays(arrays=arrays, n_full=full_b, n_dofs=n, nnz=nnz, size=n_b)

@@ -20,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import hashlib
+import math
 import os
 from pathlib import Path
 
@@ -241,3 +242,34 @@ def bucket(size: int, per_octave: int = 4) -> int:
     shift = max(int(size - 1).bit_length() - per_octave.bit_length(), 0)
     step = 1 << shift
     return -(-int(size) // step) * step
+
+
+def bucket_following(size: int, leader: int, ratio: float) -> int:
+    """A size bucket tied to another one: ⌈ratio · leader⌉, or ``bucket(size)`` beyond it.
+
+    Sizes that grow in proportion with a leading one (the unknowns, Hessian slots or
+    recovery entries of a mesh with its elements or nodes) padded this way change
+    bucket only with the leader, so that meshes of one leading bucket share every
+    padded shape rather than some of them. ``ratio`` is the largest ratio expected.
+
+    Parameters
+    ----------
+    size : int
+        ≥ 0.
+    leader : int
+        The leading size's bucket.
+    ratio : float
+        The largest size/leader expected.
+
+    Returns
+    -------
+    int
+        ≥ size.
+
+    Example
+    -------
+    >>> bucket_following(450, 100, 4.9), bucket_following(500, 100, 4.9)
+    (490, 512)
+    """
+    cap = math.ceil(ratio * leader)
+    return cap if size <= cap else bucket(size)

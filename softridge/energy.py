@@ -229,4 +229,6 @@ def strain_margin(z, a: MeshArrays, material, n_full: int):
     ue, _, _ = element_local(z, a, n_full)
     u = ue.reshape(ue.shape[0], 6, 2)
     F = jnp.eye(2) + jnp.einsum("eai,eqaj->eqij", u, a.grad_N)
-    return jnp.min(jax.vmap(jax.vmap(material.strain_margin))(F))
+    margin = jax.vmap(jax.vmap(material.strain_margin))(F)
+    # elements of zero weight are padding (assembly.BucketedArrays): they do not count
+    return jnp.min(jnp.where(a.weights > 0.0, margin, jnp.inf))

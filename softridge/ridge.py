@@ -77,24 +77,77 @@ def newton_problem(disc: Discretization, material, s: float, load: float) -> New
     >>> problem = newton_problem(disc, NeoHookean(), 1.0, 1.0)      # doctest: +SKIP
     >>> z, stats, factor = newton(problem, z0)                      # doctest: +SKIP
     """
-    a, nf = disc.arrays, disc.n_full
+    # the kernels run on the bucketed arrays (scenes of similar mesh size share their
+    # compilation); the state goes in padded and the outputs come back cut to size
+    b = disc.bucketed
+    a, nf, n = b.arrays, b.n_full, b.n_dofs
     checks_strain = material.checks_admissibility
 
     def res(z):
-        return np.asarray(_RESIDUAL(z, a, material, s, load, n_full=nf))
+        return np.asarray(_RESIDUAL(b.pad(z), a, material, s, load, n_full=nf))[:n]
 
     def hess(z):
-        return disc.csr(np.asarray(_HESSIAN(z, a, material, s, n_full=nf)))
+        return hessian_matrix(disc, material, s, z)
 
     def hvp(z, v):
-        return np.asarray(_HVP(z, v, a, material, s, load, n_full=nf))
+        return hessian_vector_product_at(disc, material, s, load, z, v)
 
     def admissible(z):
-        return (not checks_strain) or float(_MARGIN(z, a, material, n_full=nf)) > 0.0
+        return (not checks_strain) or float(_MARGIN(b.pad(z), a, material, n_full=nf)) > 0.0
 
     # Surface-tension forces of size s cancel node by node: their round-off sets a floor.
     floor = 1e-14 * (1.0 + s) * np.sqrt(disc.n_dofs)
     return NewtonProblem(res, hess, hvp, admissible, force_scale=max(0.5 * s * load, 1e-300), residual_floor=floor)
+
+
+def hessian_matrix(disc: Discretization, material, s: float, z: np.ndarray):
+    """The sparse Hessian ∂²𝒰/∂z² at z (the load enters 𝒰 linearly: it does not appear).
+
+    Parameters
+    ----------
+    disc : Discretization
+    material : Material
+    s : float
+        γ_s/(GH).
+    z : ndarray (n_dofs,)
+
+    Returns
+    -------
+    scipy.sparse.csr_matrix (n_dofs, n_dofs)
+
+    Example
+    -------
+    >>> H = hessian_matrix(disc, NeoHookean(), 1.0, z)      # doctest: +SKIP
+    """
+    b = disc.bucketed
+    return disc.csr(np.asarray(_HESSIAN(b.pad(z), b.arrays, material, s, n_full=b.n_full))[: b.nnz])
+
+
+def hessian_vector_product_at(disc: Discretization, material, s: float, load: float, z: np.ndarray,
+                              v: np.ndarray) -> np.ndarray:
+    """(∂²𝒰/∂z²) v at z, exact (one jvp of the residual), on the bucketed arrays.
+
+    Parameters
+    ----------
+    disc : Discretization
+    material : Material
+    s : float
+        γ_s/(GH).
+    load : float
+        γ/γ_s.
+    z, v : ndarray (n_dofs,)
+        The state and the direction.
+
+    Returns
+    -------
+    ndarray (n_dofs,)
+
+    Example
+    -------
+    >>> hv = hessian_vector_product_at(disc, NeoHookean(), 1.0, 1.0, z, v)      # doctest: +SKIP
+    """
+    b = disc.bucketed
+    return np.asarray(_HVP(b.pad(z), b.pad(v), b.arrays, material, s, load, n_full=b.n_full))[: b.n_dofs]
 
 
 def _tangent_rhs(disc: Discretization, s: float) -> np.ndarray:
@@ -438,9 +491,7 @@ def factorization(solution: RidgeSolution, cache=None, backend: str = "auto"):
     cache = resolve_cache(cache)
     disc, z, factor = workspace(solution, cache)
     if factor is None:
-        m = solution.material
-        H = disc.csr(np.asarray(_HESSIAN(z, disc.arrays, m, solution.s, n_full=disc.n_full)))
-        factor = Factorization(H, backend)
+        factor = Factorization(hessian_matrix(disc, solution.material, solution.s, z), backend)
         cache.put("factorization", solution, factor)
     return factor
 

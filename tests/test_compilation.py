@@ -154,3 +154,43 @@ def test_scenes_of_similar_meshes_share_the_compiled_beta_gradient(solve):
     for sol, ls, value in zip(sols, samplings, values, strict=True):
         direct = float(beta_from_displacement(sol.displacement, ls, sol.s, sol.scene.gamma_ratio, 0.25))
         assert value == pytest.approx(direct, rel=1e-12)
+
+
+def test_scenes_of_similar_meshes_share_the_compiled_newton_kernels():
+    """Two default scenes on different meshes (s = 3.16 and 10: 654 and 633 unknowns on the
+    base level) fall into the same size buckets on every level, so the second solve traces
+    none of the four Newton kernels the first one traced; and the padding changes no
+    number: the equilibrium found on the padded arrays is one of the unpadded residual."""
+    from jax._src import monitoring
+
+    from softridge.assembly import discretize
+    from softridge.energy import residual
+    from softridge.resolution import get_resolution, scene_mesh
+    from softridge.ridge import solve_ridge
+    from softridge.scene import as_scene
+
+    scenes = [as_scene(s, 120.0) for s in (3.1622776601683795, 10.0)]
+    meshes = [scene_mesh(sc, get_resolution("default")) for sc in scenes]
+    assert meshes[0].n_nodes != meshes[1].n_nodes
+    shapes = [[x.shape for x in discretize(m).bucketed.arrays] for m in meshes]
+    assert shapes[0] == shapes[1]
+    kernels = {"residual", "hessian_values", "hessian_vector_product", "strain_margin"}
+    traced = []
+
+    def on_duration(event, duration, **kw):
+        if event == "/jax/core/compile/jaxpr_trace_duration" and kw.get("fun_name") in kernels:
+            traced.append(kw["fun_name"])
+
+    sols = [solve_ridge(scenes[0])]
+    monitoring.register_event_duration_secs_listener(on_duration)
+    try:
+        sols.append(solve_ridge(scenes[1]))
+    finally:
+        monitoring.unregister_event_duration_listener(on_duration)
+    assert traced == [], traced
+    # the equilibrium on the unpadded arrays: the residual there is at Newton's tolerance
+    sol = sols[1]
+    disc = discretize(sol.mesh)
+    z = disc.reduce(sol.displacement, sol.pressure)
+    r = np.asarray(residual(z, disc.arrays, sol.material, sol.s, sol.scene.gamma_ratio, n_full=disc.n_full))
+    assert np.linalg.norm(r) < 1e-9 * 0.5 * sol.s * sol.scene.gamma_ratio

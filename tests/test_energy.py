@@ -71,6 +71,50 @@ def test_derivatives_are_consistent():
         assert abs(H - H.T).max() < 5e-16 * abs(H).max()  # measured: 8.9e-17
 
 
+def test_bucketed_arrays_change_no_value():
+    """The Newton kernels on the arrays padded to size buckets (assembly.BucketedArrays)
+    give the residual, Hessian, Hessian-vector product and strain margin of the unpadded
+    arrays: padded elements, edges and slots add nothing."""
+    from softridge.energy import strain_margin
+
+    d = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])))  # 68 elements, 10 surface edges: both padded
+    b = d.bucketed
+    assert b.size > d.n_dofs and b.arrays.elem_u.shape[0] > d.arrays.elem_u.shape[0]  # padding present
+    assert b.arrays.edge_u.shape[0] > d.arrays.edge_u.shape[0]
+    rng = np.random.default_rng(3)
+    X, Y = d.mesh.nodes.T
+    smooth = np.stack([0.05 * Y * np.sin(X), 0.1 * Y * np.exp(-X)], 1)
+    z = d.reduce(smooth, 1 + 0.1 * rng.standard_normal(d.mesh.n_vertices))
+    v = rng.standard_normal(d.n_dofs)
+    n, nnz = d.n_dofs, d.csr_indices.size
+    for mat in (NeoHookean(), Gent(I_m=5.0), NeoHookean(formulation="paper")):
+        r = np.asarray(residual(z, d.arrays, mat, 3.0, 0.7, n_full=d.n_full))
+        rb = np.asarray(residual(b.pad(z), b.arrays, mat, 3.0, 0.7, n_full=b.n_full))[:n]
+        assert np.abs(rb - r).max() <= 1e-15 * np.abs(r).max()
+        h = np.asarray(hessian_values(z, d.arrays, mat, 3.0, n_full=d.n_full))
+        hb = np.asarray(hessian_values(b.pad(z), b.arrays, mat, 3.0, n_full=b.n_full))
+        assert hb.size > nnz and np.abs(hb[:nnz] - h).max() <= 1e-15 * np.abs(h).max()
+        hv = np.asarray(hessian_vector_product(z, v, d.arrays, mat, 3.0, 0.7, n_full=d.n_full))
+        hvb = np.asarray(hessian_vector_product(b.pad(z), b.pad(v), b.arrays, mat, 3.0, 0.7, n_full=b.n_full))[:n]
+        assert np.abs(hvb - hv).max() <= 1e-15 * np.abs(hv).max()
+        m = float(strain_margin(z, d.arrays, mat, n_full=d.n_full))
+        assert float(strain_margin(b.pad(z), b.arrays, mat, n_full=b.n_full)) == m
+
+
+def test_padded_elements_do_not_set_the_strain_margin():
+    """A state whose every real element is compressed (det F < 1) keeps that margin with
+    padding: the padded elements sit at F = I (margin 1) and must not count."""
+    from softridge.energy import strain_margin
+
+    d = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])))
+    b = d.bucketed
+    X, Y = d.mesh.nodes.T
+    z = d.reduce(np.stack([0.0 * X, -0.2 * Y], 1), np.zeros(d.mesh.n_vertices))  # a squeeze: det F ≤ 0.8
+    m = float(strain_margin(z, d.arrays, NeoHookean(), n_full=d.n_full))
+    assert m < 0.81
+    assert float(strain_margin(b.pad(z), b.arrays, NeoHookean(), n_full=b.n_full)) == m
+
+
 def test_library_import_leaves_x64_alone():
     """Importing softridge leaves JAX's float64 flag as JAX's default. The child must not
     inherit JAX_ENABLE_X64 (a developer or CI that exports JAX_ENABLE_X64=1 would

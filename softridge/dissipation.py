@@ -44,7 +44,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .checks import is_complex, is_concrete, is_finite_real
-from .compilation import bucket, to_device
+from .compilation import bucket, bucket_following, to_device
 from .element import TRI_POINTS, p2_values, physical_p2_gradients
 from .kernel import PowerLaw, as_kernel, span_for
 from .locate import locate
@@ -287,6 +287,9 @@ def _patch_basis(z: np.ndarray, degree: int) -> np.ndarray:
     return np.stack(cols, axis=-1)
 
 
+ENTRIES_PER_NODE = 73.0  # recovery entries per mesh node, largest over the presets' meshes (55–72)
+
+
 def recovery(mesh, cache=None) -> Recovery:
     """The patch recovery of ``mesh``, built once per mesh and kept in ``cache``.
 
@@ -349,9 +352,13 @@ def _build_recovery(mesh) -> Recovery:
         target.append(np.repeat(at_node[rows], k * 6))
         weights.append(g.reshape(-1, 2))
     source, target, weights = np.concatenate(source), np.concatenate(target), np.concatenate(weights)
-    pad = bucket(source.size) - source.size  # entries of weight 0 at node 0
+    n_nodes = bucket(mesh.n_nodes, per_octave=2)
+    # entries of weight 0 at node 0, as many as the node bucket holds at most, so that
+    # one node bucket is one shape
+    pad = bucket_following(source.size, n_nodes, ENTRIES_PER_NODE) - source.size
     return Recovery(to_device(np.pad(source, (0, pad))), to_device(np.pad(target, (0, pad))),
-                    to_device(np.pad(weights, ((0, pad), (0, 0)))), bucket(mesh.n_nodes, per_octave=2))
+                    to_device(np.pad(weights, ((0, pad), (0, 0)))), n_nodes)
+
 
 
 @functools.partial(jax.tree_util.register_dataclass, data_fields=["gather"], meta_fields=["size"])

@@ -505,10 +505,11 @@ class ExpSum:
 
 
 def span_for(x, minimum=1e4):
-    """The static ``span`` that covers lines ``x``: ξ_max/ξ_min rounded up to a power of 10.
+    """The static ``span`` that covers lines ``x``: ξ_max/ξ_min rounded up to an even power of 10.
 
-    Few distinct values, so that few compilations serve all meshes; `SPAN` when ``x``
-    is traced (inside a caller's `jax.jit`).
+    Few distinct values, so that few compilations serve all meshes (a decade more costs
+    a few exponential terms; a new span is a new compilation); `SPAN` when ``x`` is
+    traced (inside a caller's `jax.jit`).
 
     Parameters
     ----------
@@ -526,7 +527,7 @@ def span_for(x, minimum=1e4):
     >>> span_for(np.array([[0.0, 0.001, 1.0]]))
     10000.0
     >>> span_for(np.array([[0.0, 1e-7, 1.0]]))
-    10000000.0
+    100000000.0
     """
     if not is_concrete(x):
         return SPAN
@@ -534,7 +535,7 @@ def span_for(x, minimum=1e4):
     ratio = float(np.max(x[:, -1] - x[:, 0]) / np.min(np.diff(x, axis=-1)))
     if not (np.isfinite(ratio) and ratio > 0.0):
         return SPAN
-    return float(max(minimum, 10.0 ** math.ceil(math.log10(ratio) - 1e-9)))
+    return float(max(minimum, 100.0 ** math.ceil((math.log10(ratio) - 1e-9) / 2.0)))
 
 
 def exponential_line_sums(x, c, b, rates, degree=0):

@@ -40,13 +40,12 @@ from . import linear
 from .angles import surface_energy_ratio
 from .checks import finite_number, is_concrete
 from .dissipation import beta_parts_of_fields, line_sampling, padded_lines, sampling_for, state_displacement
-from .implicit import implicit_gradient
 from .materials import as_material
 from .resolution import get_resolution, mesh_key
 from .rheology import Rheology, check_rheology
 from .ridge import solution_for, solved
 from .scene import Scene, as_scene, check_s, check_theta
-from .sensitivity import RidgeResidual, adjoint_parts, scene_parameters
+from .sensitivity import adjoint_parts, ridge_implicit_gradient, scene_parameters
 from .solution import RidgeSolution
 from .solver_cache import resolve_cache
 
@@ -329,8 +328,7 @@ def dissipation_gradient(solution: RidgeSolution, rheology, speed, cotangent=Non
         speed, ct)
     params = scene_parameters(solution)
     explicit = {"s": ds, "theta_s": dtheta, "material": jax.tree_util.tree_map(jnp.zeros_like, params["material"])}
-    grad, _ = implicit_gradient(RidgeResidual(disc.n_full), z, params, (disc.arrays,), hvp, factor,
-                                np.asarray(dz)[: z.size], explicit)
+    grad, _ = ridge_implicit_gradient(solution, disc, z, factor, hvp, np.asarray(dz)[: z.size], explicit)
     return np.asarray(value), {"s": float(grad["s"]), "theta_s": float(grad["theta_s"]),
                                "material": jax.tree_util.tree_map(float, grad["material"]),
                                "rheology": jax.tree_util.tree_map(np.asarray, drheo), "speed": np.asarray(dspeed)}

@@ -90,7 +90,7 @@ def parameter_vjp(residual, z, lam, params, *args):
     return _contracted_grad(residual, jnp.asarray(z), jnp.asarray(lam), params, *args)
 
 
-def implicit_gradient(residual, z, params, args, hvp, factor, dJ_dz, dJ_dp=None):
+def implicit_gradient(residual, z, params, args, hvp, factor, dJ_dz, dJ_dp=None, pad=None):
     """dJ/dp = ∂J/∂p − λᵀ ∂r/∂p with H λ = ∂J/∂z: one adjoint solve.
 
     Parameters
@@ -103,6 +103,9 @@ def implicit_gradient(residual, z, params, args, hvp, factor, dJ_dz, dJ_dp=None)
         ∂J/∂z at the equilibrium.
     dJ_dp : pytree, optional
         The explicit ∂J/∂p (like ``params``; zero when None).
+    pad : callable, optional
+        Makes a vector of z's size the size ``residual`` takes (arrays padded to size
+        buckets: the padded rows get zero weight); None when it takes z as it is.
 
     Returns
     -------
@@ -110,6 +113,8 @@ def implicit_gradient(residual, z, params, args, hvp, factor, dJ_dz, dJ_dp=None)
     stats : AdjointStats
     """
     lam, stats = adjoint_solve(factor, hvp, dJ_dz)
+    if pad is not None:
+        z, lam = pad(z), pad(lam)
     vjp = parameter_vjp(residual, z, lam, params, *args)
     if dJ_dp is None:
         return jax.tree_util.tree_map(lambda g: -g, vjp), stats

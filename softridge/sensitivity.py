@@ -16,10 +16,10 @@ import jax.numpy as jnp
 import numpy as np
 
 from .dissipation import LineSampling, beta_from_displacement, padded_lines, state_displacement
-from .energy import hessian_vector_product, residual
+from .energy import residual
 from .implicit import implicit_gradient
 from .kernel import as_kernel
-from .ridge import factorization, workspace
+from .ridge import factorization, hessian_vector_product_at, workspace
 from .scene import surface_energy_ratio
 from .solution import RidgeSolution
 from .solver_cache import resolve_cache
@@ -63,12 +63,39 @@ def adjoint_parts(solution: RidgeSolution, cache):
     """
     disc, z, _ = workspace(solution, cache)
     factor = factorization(solution, cache)
-    a, nf, sc = disc.arrays, disc.n_full, solution.scene
+    sc = solution.scene
 
-    def hvp(v):
-        return np.asarray(hessian_vector_product(z, v, a, sc.material, sc.s, sc.gamma_ratio, n_full=nf))
+    def hvp(v):  # the Newton kernel itself (bucketed, shared with the solve)
+        return hessian_vector_product_at(disc, sc.material, sc.s, sc.gamma_ratio, z, v)
 
     return disc, z, factor, hvp
+
+
+def ridge_implicit_gradient(solution: RidgeSolution, disc, z, factor, hvp, dJ_dz, dJ_dp=None) -> tuple[dict, object]:
+    """`implicit.implicit_gradient` of the ridge residual at a solution's equilibrium.
+
+    On the bucketed arrays of the discretisation (`assembly.BucketedArrays`), so that
+    meshes of one size bucket share the compiled parameter contraction.
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+    disc, z, factor, hvp
+        From `adjoint_parts`.
+    dJ_dz : ndarray (n_dofs,)
+        ∂J/∂z at the equilibrium.
+    dJ_dp : dict, optional
+        The explicit ∂J/∂p, like `scene_parameters`.
+
+    Returns
+    -------
+    grad : dict
+        Like `scene_parameters`.
+    stats : AdjointStats
+    """
+    b = disc.bucketed
+    return implicit_gradient(RidgeResidual(b.n_full), z, scene_parameters(solution), (b.arrays,), hvp, factor,
+                             dJ_dz, dJ_dp, pad=b.pad)
 
 
 def ridge_height_gradient(solution: RidgeSolution, cache=None) -> dict:
@@ -94,8 +121,7 @@ def ridge_height_gradient(solution: RidgeSolution, cache=None) -> dict:
     disc, z, factor, hvp = adjoint_parts(solution, cache)
     e = np.zeros(z.size)
     e[int(disc.arrays.tip_uy)] = 1.0  # h_r = z[tip]: no explicit parameter dependence
-    grad, _ = implicit_gradient(RidgeResidual(disc.n_full), z, scene_parameters(solution), (disc.arrays,), hvp,
-                                factor, e)
+    grad, _ = ridge_implicit_gradient(solution, disc, z, factor, hvp, e)
     return _floats(grad)
 
 
@@ -137,8 +163,7 @@ def beta_value_and_gradient(solution: RidgeSolution, ls: LineSampling, n, cache=
     dz = np.asarray(dz)[: z.size]
     explicit = {"s": ds, "theta_s": dtheta,
                 "material": jax.tree_util.tree_map(jnp.zeros_like, scene_parameters(solution)["material"])}
-    grad, _ = implicit_gradient(RidgeResidual(disc.n_full), z, scene_parameters(solution), (disc.arrays,), hvp,
-                                factor, dz, explicit)
+    grad, _ = ridge_implicit_gradient(solution, disc, z, factor, hvp, dz, explicit)
     out = _floats(grad)
     out["n"] = float(dkernel.n)
     return float(value), out

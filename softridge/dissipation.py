@@ -360,7 +360,6 @@ def _build_recovery(mesh) -> Recovery:
                     to_device(np.pad(weights, ((0, pad), (0, 0)))), n_nodes)
 
 
-
 @functools.partial(jax.tree_util.register_dataclass, data_fields=["gather"], meta_fields=["size"])
 @dataclasses.dataclass(frozen=True, eq=False)
 class StateDisplacement:

@@ -45,7 +45,8 @@ class NewtonOptions:
     min_step_length : float
         The line search gives up below this step length.
     reuse_factorization : bool
-        Try GMRES preconditioned by the last factorisation before refactorising.
+        Try GMRES preconditioned by the last factorisation before refactorising (until
+        an inexact step fails; the rest of that run then factorises every step).
     krylov_maxiter : int
         GMRES restart length for the inexact steps.
     backend : {"auto", "superlu", "pardiso"}

@@ -87,3 +87,32 @@ def test_states_move_exactly_across_several_levels(scene):
     np.testing.assert_allclose(u2[: disc.mesh.n_nodes], u0, atol=1e-13)
     np.testing.assert_allclose(p2[: disc.mesh.n_vertices], p0, atol=1e-13)
     assert ridge._ridge_height(two, z2) == pytest.approx(ridge._ridge_height(disc, z), abs=1e-14)
+
+
+def test_newton_stops_trying_a_stale_factorisation_after_it_fails():
+    """With a factorisation far from the problem (here of 10⁴·I, with GMRES allowed 2
+    iterations), the first inexact step fails; the rest of the run then factorises
+    afresh instead of paying GMRES before every factorisation — and still converges."""
+    import scipy.sparse as sp
+
+    from softridge.newton import NewtonOptions, NewtonProblem, newton
+
+    rng = np.random.default_rng(5)
+    n = 40
+    B = rng.standard_normal((n, n))
+    A = B @ B.T / n + np.eye(n)  # SPD, spread eigenvalues: GMRES(2) with a poor preconditioner fails
+    b = rng.standard_normal(n)
+    products = []
+
+    def hvp(z, v):
+        products.append(1)
+        return A @ v + 3.0 * z**2 * v
+
+    problem = NewtonProblem(residual=lambda z: A @ z + z**3 - b,
+                            hessian=lambda z: sp.csr_matrix(A + np.diag(3.0 * z**2)),
+                            hvp=hvp, admissible=lambda z: True, force_scale=float(np.abs(b).max()))
+    stale = Factorization(sp.csr_matrix(1e4 * np.eye(n)), "superlu")
+    z, stats, _ = newton(problem, np.zeros(n), NewtonOptions(krylov_maxiter=2, backend="superlu"), stale)
+    assert stats.converged and np.abs(A @ z + z**3 - b).max() < 1e-9
+    assert stats.factorizations == stats.iterations  # every step after the failed one factorised
+    assert stats.krylov_iterations <= 2 and len(products) <= 3  # one GMRES attempt only

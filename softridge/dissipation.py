@@ -15,7 +15,8 @@ prefactor gives D𝒲/Dt = −½·pref·(𝒢_ij S^{ij})′ and ε = α − D�
 
 Discretisation (one idea per step):
   * sampling: lines at depths d = 1 − Y spaced geometrically from a few tip elements to
-    the bottom; on each, points geometric in |X| from d/8 to the wall, so that every
+    the bottom; on each, points X = (d/8)·sinh(j·h) to the wall (uniform near X = 0,
+    geometric beyond d/8, no jump in spacing between), so that every
     line resolves its own distance to the tip (ε ~ R^{−(1+n)}, eq. (34) (epsilonasymptotic));
   * C and C⁻¹ are sampled from the P2 solution (the patch-recovered nodal F, `Recovery`,
     interpolated inside the element that holds the point — a fixed linear map of the
@@ -61,7 +62,7 @@ class Sampling:
     lines_per_octave : int
         Depth lines per factor 2 in depth d = 1 − Y; even (Simpson on every octave), ≥ 2.
     points : int
-        Samples per half line (X ≥ 0), geometric in X, ≥ 8.
+        Intervals per half line X ≥ 0 (`line_abscissae`), ≥ 8.
     first_depth : float
         The first line lies about this many final tip elements below the surface (> 0).
 
@@ -226,7 +227,7 @@ class LineSampling:
     tip_lines: np.ndarray  # (TIP_STARTS,) index of the first line of each Y rule
 
 
-@functools.partial(jax.tree_util.register_dataclass, data_fields=["source", "target", "weights"],
+@functools.partial(jax.tree_util.register_dataclass, data_fields=["source", "target", "weights", "shear"],
                    meta_fields=["n_nodes"])
 @dataclasses.dataclass(frozen=True, eq=False)
 class Recovery:
@@ -239,7 +240,10 @@ class Recovery:
     quadratic displacement exactly and is a fixed linear map of the nodal displacements:
     F(node) = I + Σ_k u[source_k] ⊗ weights_k over the entries k with target_k = node.
     It replaces area-weighted nodal averaging, whose β converged more slowly with the
-    mesh.
+    mesh. On the symmetry line X = 0 the off-diagonal F_XY = ∂u_X/∂Y and F_YX = ∂u_Y/∂X
+    are odd in X and vanish; a one-sided fit there leaves them nonzero, so that the
+    mirrored C₁₂ would jump at X = 0 and the convolution of that jump with (X̃ − X)^{−n}
+    diverge as the samples approach it. ``shear`` sets them to 0 there.
 
     Built by `recovery`, once per mesh.
 
@@ -255,12 +259,15 @@ class Recovery:
         Rows of the u it takes (static): the mesh's nodes padded to their size bucket
         (`compilation.bucket`; K too, with entries of zero weight), so that meshes of
         similar size share the compiled β kernels.
+    shear : ndarray (n_nodes,)
+        Factor of the off-diagonal of F at each node: 0 on the symmetry line X = 0, else 1.
     """
 
     source: np.ndarray  # (K,) node whose displacement contributes
     target: np.ndarray  # (K,) node whose F receives it
     weights: np.ndarray  # (K, 2) ∂F_target/∂u_source: F_ij += u_i[source] · weights_j
     n_nodes: int
+    shear: np.ndarray  # (n_nodes,) 0 where X = 0 (odd components vanish), else 1
 
     def nodal_F(self, u):
         """The recovered deformation gradient at every P2 node.
@@ -277,7 +284,9 @@ class Recovery:
             F = I + ∇u; exact for a quadratic displacement.
         """
         contribution = u[self.source][:, :, None] * self.weights[:, None, :]
-        F = jnp.eye(2) + jax.ops.segment_sum(contribution, self.target, num_segments=self.n_nodes)
+        grad = jax.ops.segment_sum(contribution, self.target, num_segments=self.n_nodes)
+        off = 1.0 - jnp.eye(2)
+        F = jnp.eye(2) + grad * (1.0 - off + off * self.shear[:, None, None])
         return F[: np.shape(u)[0]]  # the rows of u (the mesh's nodes, or its padded bucket)
 
 
@@ -356,8 +365,10 @@ def _build_recovery(mesh) -> Recovery:
     # entries of weight 0 at node 0, as many as the node bucket holds at most, so that
     # one node bucket is one shape
     pad = bucket_following(source.size, n_nodes, ENTRIES_PER_NODE) - source.size
+    shear = np.ones(n_nodes)
+    shear[: mesh.n_nodes][nodes[:, 0] == 0.0] = 0.0  # the symmetry line (the mesh puts it at X = 0 exactly)
     return Recovery(to_device(np.pad(source, (0, pad))), to_device(np.pad(target, (0, pad))),
-                    to_device(np.pad(weights, ((0, pad), (0, 0)))), n_nodes)
+                    to_device(np.pad(weights, ((0, pad), (0, 0)))), n_nodes, to_device(shear))
 
 
 @functools.partial(jax.tree_util.register_dataclass, data_fields=["gather"], meta_fields=["size"])
@@ -469,8 +480,8 @@ def line_sampling(solution, sampling="default", depths=None, cache=None) -> Line
     Without ``depths`` the lines lie at d = d₀·2^{k/m}, m = ``lines_per_octave``, from
     d₀ = 2^{−octaves} down to the bottom d = 1: d₀ is the power of 2 at or just above
     ``first_depth`` final tip elements or 0.05 H, whichever is smaller, with at least
-    TIP_STARTS + 1 octaves below it. On each line the points are X = 0 and ``points`` values geometric from
-    d/8 to the wall W.
+    TIP_STARTS + 1 octaves below it. On each line the points are `line_abscissae`: ``points`` intervals from
+    X = 0 to the wall W, uniform near 0 and geometric beyond d/8.
 
     Parameters
     ----------
@@ -522,11 +533,45 @@ def line_sampling(solution, sampling="default", depths=None, cache=None) -> Line
         depths = np.asarray(depths, float)
         y_weights = np.full((TIP_STARTS, depths.size), np.nan)
     d0 = float(depths[0])
-    x0 = depths / 8.0
-    j = np.arange(smp.points)[None, :] / (smp.points - 1)
-    X = np.concatenate([np.zeros((depths.size, 1)), x0[:, None] * (W / x0[:, None]) ** j], axis=1)
+    X = line_abscissae(depths, smp.points, W)
     nodes, values = _sample_elements(mesh, depths, X, cache)
     return LineSampling(depths, y_weights, X, nodes, values, recovery(mesh, cache), d0, np.arange(TIP_STARTS) * m)
+
+
+def line_abscissae(depths, points: int, width: float) -> np.ndarray:
+    """The sample abscissae X ≥ 0 of the lines at ``depths``: X = c·sinh(j·h), j = 0 … points.
+
+    Uniform (step c·h) where |X| ≪ c and geometric (ratio e^h) where |X| ≫ c, with no jump
+    in the spacing between the two: the metric is linear between samples and ε takes
+    centred differences of S, both of which need neighbouring intervals of similar
+    length. c = d/8 resolves the tip's own scale d on every line (eq. (34)); h is set by
+    X = ``width`` at j = ``points``.
+
+    Parameters
+    ----------
+    depths : array (L,)
+        Line depths d = 1 − Y, units of H, > 0.
+    points : int
+        Intervals per half line.
+    width : float
+        The half-line length W.
+
+    Returns
+    -------
+    ndarray (L, points + 1)
+        X from 0 to ``width`` on each line, increasing.
+
+    Example
+    -------
+    >>> X = line_abscissae(np.array([0.01, 1.0]), 100, 20.0)
+    >>> X.shape, float(X[0, 0]), float(X[1, -1])
+    ((2, 101), 0.0, 20.0)
+    """
+    c = np.asarray(depths, float)[:, None] / 8.0
+    h = np.arcsinh(width / c) / points
+    X = c * np.sinh(h * np.arange(points + 1)[None, :])
+    X[:, -1] = width  # exactly, whatever the rounding of sinh(asinh(·))
+    return X
 
 
 def _sample_elements(mesh, depths, X, cache=None):

@@ -15,7 +15,7 @@ import numpy as np
 from .angles import surface_energy_ratio
 from .asymptotics import check_inputs, epsilon_asymptotic, fold_map_metric
 from .checks import is_finite_real, validate_n
-from .dissipation import DEPTH_RANGE, dissipation_fields, fields_from_metric, get_sampling
+from .dissipation import DEPTH_RANGE, dissipation_fields, fields_from_metric, get_sampling, line_abscissae
 from .solution import RidgeSolution
 
 
@@ -255,8 +255,8 @@ def fold_map_line_ratio(R, Phi, theta_s, n, width, sampling="default") -> np.nda
     """The line quadrature of `dissipation_fields` applied to the exact fold map, over eq. (34).
 
     The metric of the fold map (`softridge.asymptotics.fold_map_metric`) is sampled at
-    the very points `line_sampling` places on a line of depth −R sin Φ (X = 0 and
-    ``points`` values geometric from depth/8 to ``width``, mirrored), and ε is formed by
+    the very points `line_sampling` places on a line of depth −R sin Φ
+    (`softridge.dissipation.line_abscissae`, mirrored), and ε is formed by
     the same steps (linear metric between samples, exact kernel weights, centred
     differences of S); its ratio to eq. (34) at (R cos Φ, −R sin Φ) is the error of the
     sampling alone, without the finite-element error of a solved ridge. The fold map
@@ -291,10 +291,9 @@ def fold_map_line_ratio(R, Phi, theta_s, n, width, sampling="default") -> np.nda
     smp = get_sampling(sampling)
     R = np.atleast_1d(np.asarray(R, float))
     out = np.empty(R.size)
-    j = np.arange(smp.points) / (smp.points - 1)
     for i, r in enumerate(R):
         d = -r * math.sin(Phi)
-        half = np.concatenate([[0.0], d / 8.0 * (width / (d / 8.0)) ** j])  # as `line_sampling`
+        half = line_abscissae(np.array([d]), smp.points, width)[0]
         x = np.concatenate([-half[:0:-1], half])
         C, Cinv = fold_map_metric(x, -d, theta_s)
         # s = 1, γ/γ_s = 1 in both: the ratio does not depend on them

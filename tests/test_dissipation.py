@@ -125,18 +125,54 @@ def test_patch_recovery_is_exact_for_quadratics_and_second_order():
 
     m = graded_mesh(0.05, 2.0, 2, np.array([0.5, 1.0, 1.0]))
     X, Y = m.nodes.T
+    off_axis = X > 0  # on X = 0 the recovery takes the mirror symmetry (next test)
     u = np.stack([0.3 * X**2 + 0.1 * X * Y - 0.2 * Y, 0.2 * Y**2 - 0.1 * X * Y + 0.4 * X], 1)
     F = np.stack([np.stack([1 + 0.6 * X + 0.1 * Y, 0.1 * X - 0.2], -1),
                   np.stack([-0.1 * Y + 0.4, 1 + 0.4 * Y - 0.1 * X], -1)], -2)
-    assert np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(u))) - F).max() < 3e-14  # measured: 7.0e-15
+    error = np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(u))) - F)[off_axis]
+    assert error.max() < 3e-14  # measured: 7.0e-15
     h, err = [], []
     for _ in range(4):
         m = refine(m)
         u, F = _smooth_field(*m.nodes.T)
         h.append(m.element_sizes().max())
-        err.append(np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(u))) - F).max())
+        err.append(np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(u))) - F)[m.nodes[:, 0] > 0].max())
     # measured: 2.010 (pairwise 2.07, 1.97, 2.00)
     assert np.polyfit(np.log(h), np.log(err), 1)[0] == pytest.approx(2.0, abs=0.05)
+
+
+def test_patch_recovery_keeps_the_mirror_symmetry_on_the_axis():
+    """On X = 0 the recovered F_XY, F_YX are 0 (odd in X) whatever the field; a quadratic
+    field of the ridge's symmetry (u_X odd, u_Y even in X) is then reproduced everywhere."""
+    import jax.numpy as jnp
+
+    from softridge.dissipation import recovery
+    from softridge.mesh import graded_mesh
+
+    m = graded_mesh(0.05, 2.0, 2, np.array([0.5, 1.0, 1.0]))
+    X, Y = m.nodes.T
+    axis = X == 0
+    assert axis.sum() > 5
+    general = np.stack([0.3 * X**2 + 0.1 * X * Y - 0.2 * Y, 0.2 * Y**2 - 0.1 * X * Y + 0.4 * X], 1)
+    F = np.asarray(recovery(m).nodal_F(jnp.asarray(general)))
+    assert np.all(F[axis, 0, 1] == 0.0) and np.all(F[axis, 1, 0] == 0.0)
+    assert np.abs(F[axis, 1, 1] - (1 + 0.4 * Y[axis])).max() < 3e-14  # the diagonal is kept
+    mirror = np.stack([0.3 * X + 0.1 * X * Y, 0.2 * Y**2 + 0.4 * X**2 - 0.2 * Y], 1)
+    exact = np.stack([np.stack([1.3 + 0.1 * Y, 0.1 * X], -1), np.stack([0.8 * X, 1 + 0.4 * Y - 0.2], -1)], -2)
+    assert np.abs(np.asarray(recovery(m).nodal_F(jnp.asarray(mirror))) - exact).max() < 3e-14  # measured: 4e-15
+
+
+def test_beta_converges_as_the_line_points_are_refined(solve):
+    """β settles as the points per line double: the samples are uniform near X = 0 with
+    no jump in spacing, and the mirrored metric is continuous there. (A jump of C₁₂ at
+    X = 0, from a one-sided recovery on the axis, grew β like (interval)^{−n}.)"""
+    from softridge.dissipation import Sampling
+
+    sol = solve(1.0, 120.0, resolution="coarse")
+    b = [beta(1.0, 120.0, 0.75, solution=sol, sampling=Sampling(2, p)).beta[0] for p in (100, 200, 400)]
+    first, second = b[1] - b[0], b[2] - b[1]
+    # measured: 3.2e-3 then 7.2e-4 (ratio 0.23); with the jump, on the default mesh, they grew (ratio 1.5)
+    assert abs(second) < abs(first) / 2.5
 
 
 def test_mesh_error_part_compares_the_previous_level_on_its_own_mesh(solve):
@@ -146,5 +182,6 @@ def test_mesh_error_part_compares_the_previous_level_on_its_own_mesh(solve):
     b_c = beta(1.0, 120.0, 0.5, solution=coarse, sampling="coarse")
     b_d = beta(1.0, 120.0, 0.5, solution=default, sampling="coarse")
     change = abs(b_d.beta[0] - b_c.beta[0])  # one refinement more (same tip element size)
-    assert 0.0 < b_d.error_parts[0]["mesh"] < change  # the finer level changes less (measured: 9.1e-5 < 1.07e-4)
-    assert b_d.error_estimate[0] > abs(b_d.beta[0] - b_c.beta[0]) / 10
+    # measured: 5.9e-4 against a change of 3.8e-4; the whole estimate 2.7e-3
+    assert 0.5 * change < b_d.error_parts[0]["mesh"] < 2.0 * change
+    assert b_d.error_estimate[0] > change

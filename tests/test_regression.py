@@ -8,6 +8,12 @@ jax.grad(softridge.beta_value, argnums=1) at n = 0.25. The "expsum" kernel moved
 and ∂β/∂θ_S by 1.7e-8 (s = 1) and 1.0e-8 (s = 100) relative to the exact product integration
 of an hour before: this test noticed it, and the numbers were re-pinned.
 
+Re-pinned on 2026-12-20 (softridge 0.3.0, git efffaed plus the working tree of that day)
+for β and ∂β/∂θ_S: the line samples became uniform near X = 0 (`line_abscissae`: one
+interval |X| < d/8 before) and the recovered shear on the symmetry line 0. β moved by
+9.1e-5, 3.5e-4 (s = 1), 8.4e-5, 6.0e-4 (s = 100), 4.2e-5, 2.7e-4 (s = 316, Gent), each
+within its pinned error estimate; ∂β/∂θ_S by 6e-4, 1.1e-3, 2.9e-3 relative; h_r unchanged.
+
 Tolerances: h_r and β within their own error estimates at pinning time (sol.error_estimate,
 BetaResult.error_estimate), and the estimates themselves within a factor 2 of the pinned
 ones. ∂β/∂θ_S (the derivative of the discrete β) within 5× its measured agreement with
@@ -29,22 +35,22 @@ PINNED = {
     "s1-120-default": dict(
         s=1.0, theta=120.0, resolution="default", material={},
         ridge_height=(0.16513288714663593, 2.420388623211589e-05),
-        beta={0.25: (0.1394107718027856, 1.1573956380189765e-04), 0.5: (0.5216898526854076, 4.2318818231479316e-04)},
-        dbeta_dtheta=(-0.002648885232272496, 9.2e-10),  # (value per degree, relative agreement with FD)
+        beta={0.25: (0.13950180407155116, 1.1956130307144708e-04), 0.5: (0.5220351134237372, 2.093643924888644e-04)},
+        dbeta_dtheta=(-0.002650545342494948, 1.3e-9),  # (value per degree, relative agreement with FD)
     ),
     # s = 100, θ_S = 82.8°, Neo-Hookean, coarse
     "s100-82.8-coarse": dict(
         s=100.0, theta=82.8, resolution="coarse", material={},
         ridge_height=(1.3466550410797462, 1.3653464803340398e-03),
-        beta={0.25: (0.13299298265128495, 1.9527699632711504e-03), 0.5: (0.7386348783259024, 1.0832328746293140e-02)},
-        dbeta_dtheta=(-0.0016837437296258935, 2.5e-9),
+        beta={0.25: (0.1329087041464061, 2.274530460909724e-03), 0.5: (0.7380349298366574, 1.5035862963554525e-02)},
+        dbeta_dtheta=(-0.001681894334357176, 2.2e-9),
     ),
     # s = 316, θ_S = 120°, Gent I_m = 10, coarse
     "s316-120-gent10-coarse": dict(
         s=316.0, theta=120.0, resolution="coarse", material=dict(model="gent", I_m=10.0),
         ridge_height=(0.966233075437423, 4.179201794526355e-04),
-        beta={0.25: (0.054461796857110764, 1.1285027160797961e-03), 0.5: (0.3464503749132681, 8.351464420255583e-03)},
-        dbeta_dtheta=(-0.0003848787572793107, 5.5e-9),
+        beta={0.25: (0.054420247438479806, 1.207708050121624e-03), 0.5: (0.3461809258942441, 9.15322604276253e-03)},
+        dbeta_dtheta=(-0.000383762435103305, 4.0e-9),
     ),
 }
 

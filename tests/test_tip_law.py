@@ -66,11 +66,14 @@ def test_epsilon_polar_rejects_points_inside_the_tip_elements(coarse_tip):
 
 
 def test_fold_map_line_quadrature():
-    # the line quadrature alone, on the exact fold map: 0.2–0.4 % at Φ = −2 (default sampling)
+    # the line quadrature alone, on the exact fold map: 0.16–0.50 % at Φ = −2 (default sampling)
     r = tip.fold_map_line_ratio([1e-6, 1e-4, 1e-2], PHI, THETA, N, 20.0)
-    assert np.all(np.abs(r - 1.0) < 0.006)
-    # and its known defect: just outside the first interval |X| < depth/8 (+70 % measured)
-    assert tip.fold_map_line_ratio([1e-5], -1.702, THETA, N, 20.0)[0] > 1.3
+    assert np.all(np.abs(r - 1.0) < 0.008)
+    # and over the angles (measured: within 1.4 %): the lines' samples have no jump in
+    # spacing (one interval |X| < depth/8 gave +70 % at Φ = −1.70)
+    angles = np.linspace(-2.9, -0.3, 27)
+    r = np.array([tip.fold_map_line_ratio([1e-4], a, THETA, N, 20.0)[0] for a in angles])
+    assert np.abs(r - 1.0).max() < 0.03
 
 
 # ---------------------------------------------------------------------------- the round-off floor

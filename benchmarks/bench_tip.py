@@ -22,11 +22,12 @@ travels towards +X), where eq. (34) puts the maximum.
   the larger of the covariance σ (residual-scaled) and the spread of A over sub-windows
   (dropping up to 2 points at either end, or stopping at 3e-3 γ_s/G).
 * Exponent: least-squares slope of ln ε (window means) over the innermost resolved decade.
-* Angular profile: window means at the smallest R over 23 angles in (−π, 0), against
+* Angular profile: at the smallest R, 23 angles in (−π, 0) a cell π/24 apart, against
   sin Φ sin(nΦ): max over Φ of |ε/ε_asym − 1| (shape and amplitude) and of
-  |ratio/mean ratio − 1| (the shape alone), over the angles where the line quadrature
-  is valid (|X| ≥ depth/4: the sampling's first interval spans |X| < depth/8 and spoils
-  ε within a sample of it, +70 % / −9 % even on the exact fold map).
+  |ratio/mean ratio − 1| (the shape alone). Cell means (the R window and ANGLE_CELL in
+  Φ): a ray crosses element edges, where the recovered metric has kinks and the discrete
+  ε spikes like |X − X_edge|^{−n} (integrable; worst on the symmetry line Φ = −π/2, an
+  edge on every line); the point values in Φ are kept too.
 * Quadrature floor: `softridge.tip.fold_map_line_ratio`, the same line quadrature on the
   exact fold map.
 
@@ -53,6 +54,7 @@ NS = (0.25, 0.5, 0.75)
 RING = 2.0  # the presets' ring ratio: the period of the discrete tip field in R
 R_MAX = 1e-2  # γ_s/G
 TARGETS = {"A": 0.02, "exponent": 0.03, "angular": 0.03}
+ANGLE_CELL = math.pi / 24  # the angular profile's Φ spacing: cells that tile (−π, 0) but their ends
 
 
 def resolutions(quick: bool):
@@ -131,15 +133,12 @@ def run_one(label, res, ns, quick) -> dict:
         ratio, eps = avg.ratio[:, 0], avg.epsilon[:, 0]
         fit = fit_two_term(R / S, ratio)
         decade = R <= 10.0 * R[0] * 1.0001
-        ang = tip.epsilon_polar(sol, n, R[:1], phis, window=RING, per_window=per_window)
+        ang = tip.epsilon_polar(sol, n, R[:1], phis, window=RING, per_window=per_window, angle_window=ANGLE_CELL)
+        ang_points = tip.epsilon_polar(sol, n, R[:1], phis, window=RING, per_window=per_window)
         shape = np.asarray(asymptotics.epsilon_angular(phis, n))
         k = int(np.argmax(shape))
         num = ang.epsilon[0] / ang.epsilon[0, k]
         exact = shape / shape[k]
-        # the line sampling has one interval over |X| < depth/8 (then geometric from there):
-        # its centred differences of S are wrong within about a sample of |X| = depth/8, even on
-        # the exact fold map (fold_map_line_ratio) — those angles are reported apart
-        valid = np.abs(np.cos(phis)) >= 0.25 * np.abs(np.sin(phis))
         ar = ang.ratio[0]
         floor = np.array([tip.fold_map_line_ratio(R[:1], p, THETA, n, sol.mesh.width)[0] for p in phis])
         quad = tip.fold_map_line_ratio(R[[0, -1]], PHI, THETA, n, sol.mesh.width)
@@ -150,21 +149,22 @@ def run_one(label, res, ns, quick) -> dict:
             "exponent_inner_decade_pointwise": slope(R[decade], pts.epsilon[decade, 0]),
             "expected_exponent": -(1.0 + n),
             "angular": {"R_over_ec": float(R[0] / S), "Phi": list(phis), "profile": list(num), "exact": list(exact),
-                        "ratio": list(ang.ratio[0]),
-                        "fold_map_quadrature_ratio": list(floor), "valid": [bool(v) for v in valid],
+                        "ratio": list(ang.ratio[0]), "angle_cell": ANGLE_CELL,
+                        "ratio_points_in_phi": list(ang_points.ratio[0]),
+                        "ratio_deviation_max_points_in_phi": float(np.max(np.abs(ang_points.ratio[0] - 1.0))),
+                        "fold_map_quadrature_ratio": list(floor),
                         "shape_deviation_max": float(np.max(np.abs(num - exact))),
                         "ratio_deviation_max": float(np.max(np.abs(ar - 1.0))),
-                        "ratio_deviation_max_valid": float(np.max(np.abs(ar[valid] - 1.0))),
-                        "shape_deviation_max_valid": float(np.max(np.abs(ar[valid] / np.mean(ar[valid]) - 1.0))),
-                        "quadrature_floor_max_valid": float(np.max(np.abs(floor[valid] - 1.0)))},
+                        "shape_ratio_deviation_max": float(np.max(np.abs(ar / np.mean(ar) - 1.0))),
+                        "quadrature_floor_max": float(np.max(np.abs(floor - 1.0)))},
             "fold_map_quadrature_ratio": list(quad),
             "time_s": time.perf_counter() - t1,
         }
         row["n"][f"{n:g}"] = entry
         print(f"{label}: n = {n:g}  A = {fit['A']:.4f} ± {fit['A_uncertainty']:.4f} (κ = {fit['kappa']:.2f})  "
               f"inner-decade exponent {entry['exponent_inner_decade']:.4f} ({-(1 + n):g})  "
-              f"angular |ratio-1| {entry['angular']['ratio_deviation_max_valid']:.3f} "
-              f"shape {entry['angular']['shape_deviation_max_valid']:.3f}  "
+              f"angular |ratio-1| {entry['angular']['ratio_deviation_max']:.3f} "
+              f"shape {entry['angular']['shape_ratio_deviation_max']:.3f}  "
               f"ratio at R_min {ratio[0]:.4f}  [{entry['time_s']:.0f} s]", flush=True)
     return row
 

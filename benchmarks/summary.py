@@ -207,20 +207,23 @@ def main() -> str:
                   f"({tipd['estimator']}) against R from the smallest resolved R to 1e-2 γ_s/G, fitted by "
                   "A (1 + c R^κ); uncertainty of A: " + tipd["uncertainty"] + ". Targets: |A − 1| ≤ "
                   f"{tg['A']:g}, the innermost decade's exponent within {tg['exponent']:g} of −(1 + n), the "
-                  f"angular profile at the smallest R within {tg['angular']:g} (angles next to the line "
-                  "sampling's first interval excluded).", "",
-                  "| tip element [γ_s/G] | refinements | DOFs | n | A | exponent (expected) | angular deviation |",
-                  "|---|---|---|---|---|---|---|"]
+                  f"angular profile at the smallest R within {tg['angular']:g} (means over 23 cells of π/24 in Φ: "
+                  "the point values spike where a ray crosses an element edge); the line quadrature alone, on "
+                  "the exact fold map, is the floor.", "",
+                  "| tip element [γ_s/G] | refinements | DOFs | n | A | exponent (expected) | angular deviation "
+                  "| quadrature floor |",
+                  "|---|---|---|---|---|---|---|---|"]
         for r in tipd["rows"]:
             if not r.get("n"):
                 lines.append(f"| {r['tip_fraction']:g} | {r['refinements']} | — | — | refused: "
-                             f"SolverError, load reached {r.get('load_reached', float('nan')):.3g} | | |")
+                             f"SolverError, load reached {r.get('load_reached', float('nan')):.3g} | | | |")
                 continue
             for n, x in r["n"].items():
                 f = x["fit"]
                 lines.append(f"| {r['tip_fraction']:g} | {r['refinements']} | {r['dofs']} | {n} | "
                              f"{f['A']:.3f} ± {f['A_uncertainty']:.3f} | {x['exponent_inner_decade']:.3f} "
-                             f"({x['expected_exponent']:.2f}) | {x['angular']['ratio_deviation_max_valid']:.2f} |")
+                             f"({x['expected_exponent']:.2f}) | {x['angular']['ratio_deviation_max']:.3f} | "
+                             f"{x['angular']['quadrature_floor_max']:.3f} |")
         for n, lad in tipd["ring_ladder"].items():
             if lad:
                 lines += ["", f"n = {n}: the limit A over 1, 2, 3 ring refinements, "

@@ -143,6 +143,8 @@ class TipPolarSamples:
         The Chasset–Thirion exponent.
     window : float
         The geometric width of the R window averaged over (1: point values).
+    angle_window : float
+        The width in Φ averaged over, radians (0: point values).
     """
 
     R: np.ndarray
@@ -152,14 +154,15 @@ class TipPolarSamples:
     ratio: np.ndarray
     n: float
     window: float
+    angle_window: float = 0.0
 
 
 LINES_PER_CALL = 48  # depth lines per dissipation_fields call (memory: a P×P weight matrix per line)
 
 
 def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, per_window: int = 16,
-                  cache=None) -> TipPolarSamples:
-    """ε sampled on a polar grid about the tip, optionally averaged over a window in ln R.
+                  angle_window: float = 0.0, cache=None) -> TipPolarSamples:
+    """ε sampled on a polar grid about the tip, optionally averaged over a window in ln R and Φ.
 
     Each point (R, Φ) is taken as in `compare_tip` (ε on the line at depth −R sin Φ,
     interpolated in X at R cos Φ, on the mirrored half line for Φ < −π/2). On the
@@ -168,7 +171,11 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
     metric, which the memory integral of order n turns into spikes of ε near them); with
     ``window`` = the ring ratio, the ratio to eq. (34) is averaged over one period
     (midpoint rule in ln R, ``per_window`` points in [R/√window, R·√window]), which
-    removes that oscillation and leaves the smooth dependence on R.
+    removes that oscillation and leaves the smooth dependence on R. The same spikes sit
+    where a ray crosses an element edge (ε ~ |X − X_edge|^{−n}, integrable: β converges);
+    ``angle_window`` > 0 averages over that width in Φ too (``per_window`` points, midpoint
+    rule; the ratio of the means of ε and eq. (34) there), a polar cell mean that
+    converges where the point values need not.
 
     Parameters
     ----------
@@ -185,7 +192,10 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
     window : float
         Geometric width of the R window (≥ 1; 1: point values).
     per_window : int
-        Points per window (≥ 1; ignored for ``window`` = 1).
+        Points per window (≥ 1), in R and in Φ alike (ignored for a window of 1 in R, 0 in Φ).
+    angle_window : float
+        Width of the Φ window in radians (≥ 0; 0: point values in Φ); every Φ ± half of
+        it must lie in (−π, 0).
     cache : SolverCache, optional
 
     Returns
@@ -198,8 +208,8 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
         For a non-solution.
     ValueError
         For n out of range, R or Φ not non-empty 1-D arrays in range, a sampled point
-        outside [4 tip elements, 0.5 H] or closer to the surface than 1e-12 H, or a
-        window < 1.
+        outside [4 tip elements, 0.5 H] or closer to the surface than 1e-12 H, a
+        window < 1, or an angle window < 0 or reaching Φ = 0 or −π.
 
     Example
     -------
@@ -222,17 +232,23 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
         raise ValueError(f"window must be a real number ≥ 1, got {window!r}")
     if isinstance(per_window, bool) or not isinstance(per_window, numbers.Integral) or per_window < 1:
         raise ValueError(f"per_window must be an integer ≥ 1, got {per_window!r}")
+    if not (is_finite_real(angle_window) and angle_window >= 0.0):
+        raise ValueError(f"angle_window must be a real number ≥ 0 (radians), got {angle_window!r}")
     m = 1 if window == 1.0 else int(per_window)
+    q = 1 if angle_window == 0.0 else int(per_window)
     offsets = window ** ((np.arange(m) + 0.5) / m - 0.5)  # midpoint rule in ln R over the window
     Rk = R[:, None] * offsets[None, :]  # (nR, m)
+    Phik = Phi[:, None] + angle_window * ((np.arange(q) + 0.5) / q - 0.5)  # (nΦ, q), midpoint rule in Φ
+    if Phik.min() <= -math.pi or Phik.max() >= 0.0:
+        raise ValueError(f"the angle window must stay inside (−π, 0), got Φ from {Phik.min():.4f} to {Phik.max():.4f}")
     tip = solution.mesh.min_tip_element_size()
     if Rk.min() < 4.0 * tip or Rk.max() > 0.5:
         raise ValueError(f"the sampled R must lie in [4 tip elements, 0.5 H] = [{4 * tip:.2e}, 0.5], "
                          f"got {Rk.min():.2e} … {Rk.max():.2e}")
-    depths = -Rk[..., None] * np.sin(Phi)  # (nR, m, nΦ)
+    depths = -Rk[:, :, None, None] * np.sin(Phik)  # (nR, m, nΦ, q)
     if depths.min() < DEPTH_RANGE[0]:
         raise ValueError(f"the sample lines' depth R·|sin Phi| must be ≥ {DEPTH_RANGE[0]:g} H")
-    X = Rk[..., None] * np.cos(Phi)
+    X = Rk[:, :, None, None] * np.cos(Phik)
     flat_d, flat_x = depths.ravel(), X.ravel()
     eps = np.empty(flat_d.size)
     # fixed-size chunks of lines: one compilation, bounded memory
@@ -245,10 +261,12 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
                                 for i, x in enumerate(flat_x[start:start + k])]
     eps = eps.reshape(depths.shape)
     s, theta = solution.s, solution.theta_s
-    ref_k = np.asarray(epsilon_asymptotic(Rk[..., None], Phi, theta, n, s))
-    ratio = np.mean(eps / ref_k, axis=1)  # (nR, nΦ)
+    ref_k = np.asarray(epsilon_asymptotic(Rk[:, :, None, None], Phik, theta, n, s))
+    # the cell mean of ε against that of eq. (34) in Φ (where ε → 0 at the surface a mean of
+    # ratios would weigh noise there), the mean ratio over the log-periodic R window
+    ratio = np.mean(eps.sum(axis=3) / ref_k.sum(axis=3), axis=1)  # (nR, nΦ)
     ref = np.asarray(epsilon_asymptotic(R[:, None], Phi, theta, n, s))
-    return TipPolarSamples(R, Phi, ratio * ref, ref, ratio, n, float(window))
+    return TipPolarSamples(R, Phi, ratio * ref, ref, ratio, n, float(window), float(angle_window))
 
 
 def fold_map_line_ratio(R, Phi, theta_s, n, width, sampling="default") -> np.ndarray:

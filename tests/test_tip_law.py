@@ -55,6 +55,21 @@ def test_point_values_oscillate_around_the_window_mean(coarse_tip):
     assert np.max(np.abs(pts.ratio[:, 0] / pol.ratio[:4, 0] - 1.0)) < 0.35
 
 
+def test_angle_cell_mean_smooths_the_element_edge_spikes(coarse_tip):
+    """On the symmetry line (an element edge on every line) the point value of ε is far off
+    eq. (34); the mean over a cell of π/24 in Φ is not."""
+    sol, R, _ = coarse_tip
+    phis = np.array([-math.pi / 2, -2.0])
+    point = tip.epsilon_polar(sol, N, R[:1], phis, window=2.0, per_window=8)
+    cell = tip.epsilon_polar(sol, N, R[:1], phis, window=2.0, per_window=8, angle_window=math.pi / 24)
+    assert cell.angle_window == math.pi / 24 and point.angle_window == 0.0
+    # measured (1 refinement): −0.379 (point) and 0.687 (cell) on the axis; at Φ = −2, where
+    # ε is smooth in Φ, the cell mean is the point value to 1.4e-5
+    assert point.ratio[0, 0] < 0.0
+    assert 0.5 < cell.ratio[0, 0] < 0.9
+    assert abs(cell.ratio[0, 1] - point.ratio[0, 1]) < 1e-4
+
+
 def test_epsilon_polar_rejects_points_inside_the_tip_elements(coarse_tip):
     sol, R, _ = coarse_tip
     with pytest.raises(ValueError, match="4 tip elements"):
@@ -63,6 +78,10 @@ def test_epsilon_polar_rejects_points_inside_the_tip_elements(coarse_tip):
         tip.epsilon_polar(sol, N, R[:1], [PHI], window=0.5)
     with pytest.raises(ValueError, match="Phi"):
         tip.epsilon_polar(sol, N, R[:1], [0.5])
+    with pytest.raises(ValueError, match="angle_window"):
+        tip.epsilon_polar(sol, N, R[:1], [PHI], angle_window=-0.1)
+    with pytest.raises(ValueError, match="angle window"):
+        tip.epsilon_polar(sol, N, R[:1], [-0.05], angle_window=0.2)
 
 
 def test_fold_map_line_quadrature():

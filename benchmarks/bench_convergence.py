@@ -34,6 +34,7 @@ N = 0.25
 def one_level(s, theta, model, I_m, refinements) -> dict:
     """Runs inside the child process."""
     import softridge
+    from softridge.frozen import thaw
     from softridge.resolution import PRESETS, Resolution
 
     softridge.enable_x64()
@@ -51,8 +52,8 @@ def one_level(s, theta, model, I_m, refinements) -> dict:
     return {"level": name, "refinements": refinements, "dofs": sol.dofs, "ridge_height": sol.ridge_height,
             "ridge_height_error_estimate": sol.error_estimate, "tip_angle": sol.tip_angle,
             "cold_s": cold, "warm_s": warm, "newton_iterations": sol.newton_iterations,
-            "timings": sol.timings, "beta": b.beta[0], "beta_error_estimate": b.error_estimate[0],
-            "beta_error_parts": b.error_parts[0], "beta_time_s": b.wall_time, "beta_linear": b.beta_linear[0]}
+            "timings": thaw(sol.timings), "beta": b.beta[0], "beta_error_estimate": b.error_estimate[0],
+            "beta_error_parts": thaw(b.error_parts[0]), "beta_time_s": b.wall_time, "beta_linear": b.beta_linear[0]}
 
 
 def main() -> dict:
@@ -70,6 +71,8 @@ def main() -> dict:
             print(f"{label}: {r['level']:8s} {r['dofs']:7d} DOFs  h_r {r['ridge_height']:.9g}  β {r['beta']:.7g}  "
                   f"cold {r['cold_s']:.1f} s  warm {r['warm_s']:.2f} s  β {r['beta_time_s']:.2f} s", flush=True)
         ok = [r for r in ladder if "failed" not in r]
+        if not ok:
+            raise SystemExit(f"{label}: every level failed; the last: {ladder[-1]['failed']}")
         ref = ok[-1]
         for r in ok[:-1]:
             r["ridge_height_error"] = abs(r["ridge_height"] - ref["ridge_height"]) / abs(ref["ridge_height"])

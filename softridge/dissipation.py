@@ -285,8 +285,8 @@ class Recovery:
         """
         contribution = u[self.source][:, :, None] * self.weights[:, None, :]
         grad = jax.ops.segment_sum(contribution, self.target, num_segments=self.n_nodes)
-        off = 1.0 - jnp.eye(2)
-        F = jnp.eye(2) + grad * (1.0 - off + off * self.shear[:, None, None])
+        keep = jnp.eye(2) + (1.0 - jnp.eye(2)) * self.shear[:, None, None]  # the diagonal, and the shear off X = 0
+        F = jnp.eye(2) + grad * keep
         return F[: np.shape(u)[0]]  # the rows of u (the mesh's nodes, or its padded bucket)
 
 

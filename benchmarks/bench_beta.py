@@ -252,8 +252,8 @@ def sampling_scan(sol, n: float = 0.25, lines=LINES_PER_OCTAVE, points=POINTS) -
             "time_vs_lines_points_loglog_slope": slope1}
 
 
-_CLI_OLD = ("import functools, sys; import softridge; from softridge.kernel import PowerLaw; "
-            "sys.modules['softridge.beta'].PowerLaw = functools.partial(PowerLaw, method='exact'); "
+_CLI_OLD = ("import functools, importlib, sys; from softridge.kernel import PowerLaw; "  # the module, not the function
+            "importlib.import_module('softridge.beta').PowerLaw = functools.partial(PowerLaw, method='exact'); "
             "from softridge.cli import main; raise SystemExit(main(sys.argv[1:]))")
 
 

@@ -133,8 +133,8 @@ class TipPolarSamples:
         Reference polar angles in (−π, 0), radians: X = R cos Φ, depth 1 − Y = −R sin Φ
         (Φ < −π/2 lies at X < 0, the side the contact line has passed).
     epsilon : ndarray (nR, nΦ)
-        Numerical ε (units of α, eq. (26) (alpha_def)); with ``window`` > 1, the
-        window-mean ratio times eq. (34) at (R, Φ).
+        Numerical ε (units of α, eq. (26) (alpha_def)); with ``window`` > 1 or
+        ``angle_window`` > 0, the window-mean ratio times eq. (34) at (R, Φ).
     epsilon_asymptotic : ndarray (nR, nΦ)
         Eq. (34) at (R, Φ), same units.
     ratio : ndarray (nR, nΦ)

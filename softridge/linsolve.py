@@ -48,6 +48,14 @@ class Factorization:
         if backend not in BACKENDS:
             raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
         self.shape = A.shape
+        # Factorise D A D, rows and columns equilibrated: on a graded mesh the divergence
+        # rows of a tip element of size h scale like h (its incompressibility like h²), so
+        # that unscaled pivots leave det F − 1 wrong by O(1) there below h ~ 1e-7 and the
+        # Newton steps become inadmissible.
+        A = sp.csr_matrix(A)
+        d = self.scale = equilibration(A)
+        row = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+        A = sp.csr_matrix((A.data * d[row] * d[A.indices], A.indices, A.indptr), shape=A.shape)
         if backend in ("auto", "pardiso"):
             solver = _pardiso_solver()
             if solver is not None:
@@ -69,13 +77,46 @@ class Factorization:
                                              "check the scene's parameters"}) from None
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        b = np.asarray(b, dtype=float)
+        b = self.scale * np.asarray(b, dtype=float)
         if self.backend == "pardiso":
-            return self._solver.solve(self._A, b)
-        return self._lu.solve(b)
+            return self.scale * self._solver.solve(self._A, b)
+        return self.scale * self._lu.solve(b)
 
     def as_operator(self) -> spla.LinearOperator:
         return spla.LinearOperator(self.shape, matvec=self.solve, dtype=float)
+
+
+def equilibration(A: sp.spmatrix, sweeps: int = 5) -> np.ndarray:
+    """Symmetric scaling d with max_j |d_i A_ij d_j| ≈ 1 in every row (Ruiz's iteration).
+
+    Parameters
+    ----------
+    A : scipy.sparse matrix
+        Square and symmetric in its sparsity.
+    sweeps : int
+        Ruiz sweeps; each takes the row maxima halfway (a square root) to 1, so that
+        five leave a spread of 1e16 within a factor of 3.
+
+    Returns
+    -------
+    ndarray (n,)
+        Positive factors; 1 for an empty row.
+
+    Example
+    -------
+    >>> import scipy.sparse as sp
+    >>> equilibration(sp.diags([4.0, 1e-6]), sweeps=30).round(6).tolist()
+    [0.5, 1000.0]
+    """
+    A = sp.csr_matrix(A)
+    values, columns, starts = np.abs(A.data), A.indices, A.indptr[:-1]
+    filled = np.diff(A.indptr) > 0
+    d = np.ones(A.shape[0])
+    for _ in range(sweeps):
+        row = np.ones_like(d)
+        row[filled] = d[filled] * np.maximum.reduceat(values * d[columns], starts[filled])
+        d = d / np.sqrt(np.where(row > 0.0, row, 1.0))
+    return d
 
 
 @dataclasses.dataclass(frozen=True)

@@ -31,15 +31,6 @@ class NewtonOptions:
     step_tol : float
         Converged also needs the last step ‖Δz‖∞ ≤ step_tol · (1 + ‖z‖∞), or a residual
         that stopped halving below the tolerance.
-    floor_band : float or None
-        Off by default (None). A residual above the tolerance but within ``floor_band``
-        tolerances is then accepted as the round-off floor when the last
-        ``floor_iterations`` steps were all below step_tol and did not halve it: tip
-        elements far below the presets' (e.g. 1e-6 γ_s/G converges with 100; the message
-        says so). Not the default: on the presets it changed a fit's path (one more cold
-        solve, same estimates).
-    floor_iterations : int
-        How many round-off steps show the floor.
     armijo : float
         Sufficient-decrease constant of the line search on ½‖r‖².
     min_step_length : float
@@ -61,8 +52,6 @@ class NewtonOptions:
     max_iterations: int = 25
     rtol: float = 1e-10  # ‖r‖₂ ≤ rtol · force scale
     step_tol: float = 1e-9  # ‖Δz‖∞ ≤ step_tol · (1 + ‖z‖∞)
-    floor_band: float | None = None
-    floor_iterations: int = 3
     armijo: float = 1e-4
     min_step_length: float = 2.0**-12
     reuse_factorization: bool = True
@@ -152,6 +141,10 @@ class NewtonProblem:
         The size of the forces, > 0: the tolerance is relative to it.
     residual_floor : float
         Round-off level of ‖r‖ (cancelling internal forces), added to the tolerance.
+    round_off : callable, optional
+        z ↦ the part of ‖r‖ that the rounding of z itself leaves (a state stored to
+        machine precision has a residual no step can reduce), added to the tolerance at
+        every iterate.
     """
 
     residual: Callable[[np.ndarray], np.ndarray]
@@ -160,6 +153,7 @@ class NewtonProblem:
     admissible: Callable[[np.ndarray], bool]
     force_scale: float
     residual_floor: float = 0.0  # round-off level of ‖r‖ (cancelling internal forces)
+    round_off: Callable[[np.ndarray], float] | None = None  # z ↦ ‖r‖ left by rounding z
 
 
 def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = NewtonOptions(),
@@ -209,7 +203,7 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
     t0 = time.perf_counter()
     r = problem.residual(z)
     T["residual"] += time.perf_counter() - t0
-    tol = options.rtol * problem.force_scale + problem.residual_floor
+    base_tol = options.rtol * problem.force_scale + problem.residual_floor
     last_step = np.inf
     inexact = options.reuse_factorization
     if not np.all(np.isfinite(r)):
@@ -220,6 +214,7 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
                       "point)")
         return z, st, factor
     for it in range(options.max_iterations + 1):
+        tol = base_tol + (problem.round_off(z) if problem.round_off is not None else 0.0)
         rnorm = float(np.linalg.norm(r))
         st.residual_history.append(rnorm)
         small_step = last_step <= options.step_tol * (1.0 + np.abs(z).max())
@@ -230,20 +225,6 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
         if rnorm <= tol and (small_step or stagnated):
             st.converged = True
             st.message = "converged"
-            return z, st, factor
-        # Above the tolerance, at the residual's round-off floor: in tip elements far below
-        # the default size the surface forces of size s cancel with a round-off error that
-        # grows as the elements shrink (~5e-12 at 1e-6 γ_s/G against a tolerance of 2e-12).
-        # There the Newton steps are round-off too and no longer reduce the residual.
-        k = options.floor_iterations
-        recent = st.residual_history[-(k + 1):]
-        if (options.floor_band is not None and rnorm <= options.floor_band * tol
-                and len(st.step_history) >= k and len(recent) == k + 1
-                and max(st.step_history[-k:]) <= options.step_tol * (1.0 + np.abs(z).max())
-                and min(recent[1:]) > 0.5 * recent[0]):
-            st.converged = True
-            st.message = (f"converged at the residual's round-off floor (‖r‖ = {rnorm:.2e}, tolerance {tol:.2e}; "
-                          f"the last {k} steps ≤ {max(st.step_history[-k:]):.1e} did not reduce it)")
             return z, st, factor
         if it == options.max_iterations:
             st.message = f"no convergence in {options.max_iterations} Newton iterations"

@@ -97,7 +97,19 @@ def newton_problem(disc: Discretization, material, s: float, load: float) -> New
 
     # Surface-tension forces of size s cancel node by node: their round-off sets a floor.
     floor = 1e-14 * (1.0 + s) * np.sqrt(disc.n_dofs)
-    return NewtonProblem(res, hess, hvp, admissible, force_scale=max(0.5 * s * load, 1e-300), residual_floor=floor)
+    # And a state stored to machine precision ε is off by ε|u| at every node: on a surface
+    # edge of length ℓ that turns the tangent by ε|u|/ℓ and the surface force s·t of its
+    # nodes by s·ε|u|/ℓ. In tip elements far below the presets' (ℓ ~ 1e-6) that exceeds
+    # the tolerance, and no Newton step can reduce it (measured: ‖r‖ stalls at 1–2 × this
+    # estimate). The factor 4 is the margin over the measured stall.
+    is_u = np.asarray(disc.free) < 2 * disc.mesh.n_nodes
+    per_u = 4.0 * np.finfo(float).eps * s * float(np.sqrt(np.sum(np.asarray(disc.arrays.edge_dX) ** -2.0)))
+
+    def round_off(z):
+        return per_u * float(np.abs(z[is_u]).max(initial=0.0))
+
+    return NewtonProblem(res, hess, hvp, admissible, force_scale=max(0.5 * s * load, 1e-300), residual_floor=floor,
+                         round_off=round_off)
 
 
 def hessian_matrix(disc: Discretization, material, s: float, z: np.ndarray):

@@ -95,8 +95,8 @@ def test_fold_map_line_quadrature():
     assert np.abs(r - 1.0).max() < 0.03
 
 
-# ---------------------------------------------------------------------------- the round-off floor
-def _noisy_problem(noise):
+# ---------------------------------------------------------------------------- tip elements ≪ 1e-6
+def _noisy_problem(noise, round_off=None):
     """r(z) = z − 2 with a deterministic noise of size ``noise``: a floor no step can pass."""
     import scipy.sparse as sp
 
@@ -105,33 +105,49 @@ def _noisy_problem(noise):
     rng = np.random.default_rng(0)
     return NewtonProblem(residual=lambda z: z - 2.0 + noise * rng.standard_normal(z.shape),
                          hessian=lambda z: sp.identity(z.size, format="csr"), hvp=lambda z, v: v,
-                         admissible=lambda z: True, force_scale=1.0)
+                         admissible=lambda z: True, force_scale=1.0, round_off=round_off)
 
 
-def test_newton_accepts_the_round_off_floor_and_only_that():
+def test_newton_accepts_the_round_off_of_its_state_and_only_that():
     from softridge.newton import NewtonOptions, newton
 
-    z0 = np.zeros(4)
-    opts = NewtonOptions(rtol=1e-12, backend="superlu", floor_band=100.0)
-    # the noise sits 10× above the tolerance: round-off steps (1e-11) that do not reduce it
-    z, st, _ = newton(_noisy_problem(1e-11), z0, opts)
-    assert st.converged and "round-off floor" in st.message and np.abs(z - 2.0).max() < 1e-10
-    _, st, _ = newton(_noisy_problem(1e-11), z0, NewtonOptions(rtol=1e-12, backend="superlu"))
-    assert not st.converged  # the rule is off by default
-    # 1e4 tolerances above: not a floor the band accepts (a real stall is never called converged)
-    z, st, _ = newton(_noisy_problem(1e-8), z0, opts)
-    assert not st.converged and "round-off" not in st.message  # measured: the line search gives up
+    z0, opts = np.zeros(4), NewtonOptions(rtol=1e-12, backend="superlu")
+    # noise 10× above the tolerance, within the state's stated round-off: converged
+    z, st, _ = newton(_noisy_problem(1e-11, round_off=lambda z: 1e-10), z0, opts)
+    assert st.converged and np.abs(z - 2.0).max() < 1e-10
+    _, st, _ = newton(_noisy_problem(1e-11), z0, opts)
+    assert not st.converged  # without it: the tolerance alone
+    # noise 100× above the stated round-off: a real stall is never called converged
+    _, st, _ = newton(_noisy_problem(1e-8, round_off=lambda z: 1e-10), z0, opts)
+    assert not st.converged
 
 
-def test_a_tip_element_of_1e_6_converges():
-    """Refused without the floor rule (the continuation halves the load down to 0.0117); with
-    it, h_r as on the 1e-5 tip within the coarse level's error, the Neumann angle at the tip."""
-    from softridge.newton import NewtonOptions
+def test_the_ridge_round_off_estimate_covers_the_measured_stall():
+    """The state's round-off in the surface forces, 4 s·ε|u|·(Σ ℓ⁻²)^½, against ‖r‖ at the
+    converged 1e-8 tip. Measured: ‖r‖ = 0.37–0.38 × the estimate at tips of 1e-5, 1e-6, 1e-7
+    and 1e-8 (1.8e-8 against 4.6e-8 here): the stall grows as 1/ℓ, as derived."""
+    from softridge.assembly import discretize
+    from softridge.ridge import newton_problem
 
-    res = Resolution("tip1e-6r1", 2, 2.0, 1.5, 16.0, 1, tip_fraction=1e-6)
-    sol = softridge.solve_ridge(S, THETA, resolution=res, newton_options=NewtonOptions(floor_band=100.0))
+    res = Resolution("tip1e-8r1", 2, 2.0, 1.5, 16.0, 1, tip_fraction=1e-8)
+    sol = softridge.solve_ridge(S, THETA, resolution=res)
+    disc = discretize(sol.mesh)
+    z = disc.reduce(np.asarray(sol.displacement), np.asarray(sol.pressure))
+    problem = newton_problem(disc, sol.material, S, 1.0)
+    rnorm, estimate = float(np.linalg.norm(problem.residual(z))), problem.round_off(z)
+    assert sol.residual_history[-1] <= estimate + 1e-10 * problem.force_scale + problem.residual_floor
+    assert 0.2 * estimate < rnorm < 0.8 * estimate  # the estimate is the stall's size, not a blanket
+
+
+@pytest.mark.parametrize("tip_fraction", [1e-6, 1e-8])
+def test_tip_elements_far_below_the_presets_converge(tip_fraction):
+    """Refused before (1e-6: the residual stalled at its round-off above the tolerance; 1e-8:
+    unscaled LU pivots left det F − 1 wrong by O(1) in the tip elements). Now: h_r as on the
+    1e-5 tip within the coarse level's error, the Neumann angle at the tip."""
+    res = Resolution(f"tip{tip_fraction:g}r1", 2, 2.0, 1.5, 16.0, 1, tip_fraction=tip_fraction)
+    sol = softridge.solve_ridge(S, THETA, resolution=res)
     ref = softridge.solve_ridge(S, THETA, resolution=Resolution("tip1e-5r1", 2, 2.0, 1.5, 16.0, 1, tip_fraction=1e-5))
-    assert sol.converged and sol.mesh.min_tip_element_size() < 2e-6
-    # measured: h_r 0.1651091 (1e-5 tip: see ref), tip angle 120.00004°
+    assert sol.converged and sol.mesh.min_tip_element_size() < 2 * tip_fraction
+    # measured: h_r 0.1651091 (1e-6), 0.1651093 (1e-8), 0.1651099 (1e-5)
     assert abs(sol.ridge_height - ref.ridge_height) <= ref.error_estimate
     assert abs(sol.tip_angle - THETA) < 1e-3

@@ -9,7 +9,7 @@ the contact line has passed (the memory integral of eq. (28) runs over X̃ > X: 
 travels towards +X), where eq. (34) puts the maximum.
 
 * Tip resolutions: the library's grading with 2 refinements ("default") and the final
-  tip element at 1e-4, 1e-5, 1e-6 γ_s/G (`Resolution.tip_fraction`), a decade apart;
+  tip element at 1e-4, 1e-5, 1e-6, 1e-7 γ_s/G (`Resolution.tip_fraction`), a decade apart;
   and, at a 1e-5 tip, the ring resolution ladder of 1, 2, 3 refinements (elements per
   ring ×2 per level) — on a self-similar graded mesh the discrete ratio at R → 0 tends
   to a mesh-dependent constant A_h, set by the elements per ring, not by the tip size.
@@ -63,7 +63,7 @@ def resolutions(quick: bool):
 
     ref = 1 if quick else 2
     rows = [(f"tip {t:g}, {ref} ref.", Resolution(f"tip{t:g}r{ref}", 2, RING, 1.5, 16.0, ref, tip_fraction=t), "tip")
-            for t in (1e-4, 1e-5, 1e-6)]
+            for t in (1e-4, 1e-5, 1e-6, 1e-7)]
     if not quick:
         rows += [(f"tip 1e-05, {r} ref.", Resolution(f"tip1e-05r{r}", 2, RING, 1.5, 16.0, r, tip_fraction=1e-5),
                   "ladder") for r in (1, 3)]

@@ -1,6 +1,8 @@
-"""The sparse factorisation of the Newton Hessian: SuperLU (SciPy, the default) against PARDISO
-(pypardiso/MKL, the optional extra `softridge[pardiso]`) in its real nonsymmetric mode (mtype 11,
-what `linsolve.Factorization` uses) and its symmetric indefinite mode (mtype −2).
+"""The sparse factorisation of the Newton Hessian: SuperLU (SciPy, the default) as
+`linsolve.Factorization` runs it (equilibrated, symmetric mode: minimum degree on A + Aᵀ,
+diagonal pivots) and as it ran before 0.3 (COLAMD, partial pivoting), against PARDISO
+(pypardiso/MKL, the optional extra `softridge[pardiso]`) in its real nonsymmetric mode
+(mtype 11) and its symmetric indefinite mode (mtype −2).
 
 Run: `.venv/bin/python benchmarks/bench_linsolve.py` (pypardiso importable for the PARDISO rows).
 At (s = 1, θ_S = 120°) on the coarse, default and fine meshes, the Hessian at the equilibrium:
@@ -37,9 +39,15 @@ def _time_solvers(A, b, pypardiso) -> list[dict]:
     import scipy.sparse as sp
     import scipy.sparse.linalg as spla
 
+    from softridge.linsolve import Factorization
+
     def superlu():
         lu = spla.splu(A.tocsc(), permc_spec="COLAMD")
         return lambda: lu.solve(b)
+
+    def factorization():
+        f = Factorization(A, "superlu")
+        return lambda: f.solve(b)
 
     def pardiso(mtype):
         def factor():
@@ -50,7 +58,7 @@ def _time_solvers(A, b, pypardiso) -> list[dict]:
             return lambda: solver.solve(M, b)
         return factor
 
-    cases = {"superlu (COLAMD)": superlu}
+    cases = {"superlu (Factorization)": factorization, "superlu (COLAMD)": superlu}
     if pypardiso is not None:
         cases |= {f"pardiso mtype {m}": pardiso(m) for m in (11, -2)}
     rows = []
@@ -79,7 +87,7 @@ def main() -> dict:
         b = np.random.default_rng(0).standard_normal(A.shape[0])
         for r in _time_solvers(A, b, pypardiso):
             rows.append({"resolution": resolution, "dofs": int(A.shape[0]), "nonzeros": int(A.nnz)} | r)
-            print(f"{resolution:8s} {A.shape[0]:6d} DOFs  {r['solver']:18s} factor {r['factor_s']:7.3f} s  "
+            print(f"{resolution:8s} {A.shape[0]:6d} DOFs  {r['solver']:23s} factor {r['factor_s']:7.3f} s  "
                   f"solve {r['solve_s']:6.3f} s  residual {r['relative_residual']:.1e}", flush=True)
     out = {"scene": {"s": 1.0, "theta_s": 120.0}, "machine": machine(), "rows": rows}
     path = HERE / "results" / "linsolve.json"

@@ -191,8 +191,11 @@ def main() -> str:
         sc = ls["scene"]
         lines += ["## Sparse factorisation of the Hessian", "",
                   f"θ_S = {sc['theta_s']:g}°, s = {sc['s']:g}, the Hessian at the equilibrium; best of 3. "
-                  "PARDISO rows need the optional `softridge[pardiso]` (mtype −2, symmetric indefinite, is "
-                  "what `linsolve.Factorization` uses; 11 is the nonsymmetric mode). Newton uses the "
+                  "`superlu (Factorization)` is the default, as `linsolve.Factorization` runs it (Ruiz-"
+                  "equilibrated, symmetric mode: minimum degree on A + Aᵀ, diagonal pivots); `superlu (COLAMD)` "
+                  "is how it ran before (partial pivoting). PARDISO rows need the optional "
+                  "`softridge[pardiso]` (mtype −2, symmetric indefinite, is what `linsolve.Factorization` "
+                  "uses with it; 11 is the nonsymmetric mode). Newton uses the "
                   "factorisation as the preconditioner of GMRES, so the solve time counts as often as "
                   "the iterations.", "",
                   "| resolution | DOFs | solver | factor [s] | solve [s] | ‖Ax − b‖/‖b‖ |", "|---|---|---|---|---|---|"]

@@ -69,7 +69,8 @@ def newton_problem(disc: Discretization, material, s: float, load: float) -> New
     NewtonProblem
         Residual, sparse Hessian and Hessian-vector product of 𝒰; admissibility from
         the material's strain margin; force scale ½ s·load (the point force) and a
-        round-off floor that grows with s and the number of unknowns.
+        round-off floor that grows with s and the number of unknowns, and the round-off that
+        the state itself carries into the surface forces (`NewtonProblem.round_off`).
 
     Example
     -------

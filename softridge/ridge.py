@@ -101,8 +101,8 @@ def newton_problem(disc: Discretization, material, s: float, load: float) -> New
     # And a state stored to machine precision ε is off by ε|u| at every node: on a surface
     # edge of length ℓ that turns the tangent by ε|u|/ℓ and the surface force s·t of its
     # nodes by s·ε|u|/ℓ. In tip elements far below the presets' (ℓ ~ 1e-6) that exceeds
-    # the tolerance, and no Newton step can reduce it (measured: ‖r‖ stalls at 1–2 × this
-    # estimate). The factor 4 is the margin over the measured stall.
+    # the tolerance, and no Newton step can reduce it. The factor 4 is a margin over the
+    # stall (tests/test_tip_law.py measures the ratio).
     is_u = np.asarray(disc.free) < 2 * disc.mesh.n_nodes
     per_u = 4.0 * np.finfo(float).eps * s * float(np.sqrt(np.sum(np.asarray(disc.arrays.edge_dX) ** -2.0)))
 

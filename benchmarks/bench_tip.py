@@ -12,7 +12,11 @@ travels towards +X), where eq. (34) puts the maximum.
   tip element at 1e-4, 1e-5, 1e-6, 1e-7 γ_s/G (`Resolution.tip_fraction`), a decade apart;
   and, at a 1e-5 tip, the ring resolution ladder of 1, 2, 3 refinements (elements per
   ring ×2 per level) — on a self-similar graded mesh the discrete ratio at R → 0 tends
-  to a mesh-dependent constant A_h, set by the elements per ring, not by the tip size.
+  to a mesh-dependent constant A_h, set by the elements per ring, not by the tip size;
+  and a 1e-7 tip at 3 refinements. The angular profile at the smallest R carries two
+  errors: the next term of the tip expansion, which decays like R^κ (at a 1e-5 tip, 3 and
+  4 refinements gave the same 6.3 %), and the discretisation, set by the elements per
+  ring: it needs the small tip and the fine rings together.
 * Estimator: `softridge.tip.epsilon_polar` with a window of one ring ratio (2) in R:
   the point values oscillate log-periodically with the rings (kinks of the recovered
   metric at element edges; ±20 % at 1 refinement); the window mean is smooth. The point
@@ -67,6 +71,8 @@ def resolutions(quick: bool):
     if not quick:
         rows += [(f"tip 1e-05, {r} ref.", Resolution(f"tip1e-05r{r}", 2, RING, 1.5, 16.0, r, tip_fraction=1e-5),
                   "ladder") for r in (1, 3)]
+        # the smallest R and the finer rings together: the angular profile's two errors
+        rows.append(("tip 1e-07, 3 ref.", Resolution("tip1e-07r3", 2, RING, 1.5, 16.0, 3, tip_fraction=1e-7), "tip"))
     return rows
 
 

@@ -42,6 +42,11 @@ class NewtonOptions:
         GMRES restart length for the inexact steps.
     backend : {"auto", "superlu", "pardiso"}
         Sparse direct solver (`softridge.linsolve.Factorization`).
+    max_damped_steps : int or None
+        Give up after this many consecutive steps that the line search cut to
+        `DAMPED_STEP` or below: the start is outside Newton's region of fast convergence,
+        and a caller with a closer start (a smaller load step) gets there cheaper. None:
+        never.
 
     Example
     -------
@@ -57,6 +62,10 @@ class NewtonOptions:
     reuse_factorization: bool = True
     krylov_maxiter: int = 12
     backend: str = "auto"
+    max_damped_steps: int | None = None
+
+
+DAMPED_STEP = 0.125  # a line-search step length at or below which a Newton step counts as damped
 
 
 @dataclasses.dataclass
@@ -78,6 +87,10 @@ class NewtonStats:
         Sparse factorisations made.
     krylov_iterations : int
         GMRES iterations of the inexact steps.
+    chord_steps : int
+        Steps (counted in ``iterations``) that reused the factorisation at hand
+        without a new assembly: the last step of a run whose residual was already below
+        the tolerance.
     times : dict
         Seconds spent in "residual", "assembly", "factorization", "solve",
         "line_search".
@@ -92,10 +105,22 @@ class NewtonStats:
     step_lengths: list = dataclasses.field(default_factory=list)
     factorizations: int = 0
     krylov_iterations: int = 0
+    chord_steps: int = 0
     times: dict = dataclasses.field(
         default_factory=lambda: dict.fromkeys(("residual", "assembly", "factorization", "solve", "line_search"), 0.0)
     )
     message: str = ""
+
+    def counts(self) -> dict:
+        """The solver work as a plain dict: factorisations, GMRES iterations, chord steps.
+
+        Example
+        -------
+        >>> NewtonStats(factorizations=3).counts()["factorizations"]
+        3
+        """
+        return {"factorizations": self.factorizations, "krylov_iterations": self.krylov_iterations,
+                "chord_steps": self.chord_steps}
 
     def merge(self, other: "NewtonStats") -> None:
         """Add another run's counts, histories and times to these, in place.
@@ -119,6 +144,7 @@ class NewtonStats:
         self.step_lengths += other.step_lengths
         self.factorizations += other.factorizations
         self.krylov_iterations += other.krylov_iterations
+        self.chord_steps += other.chord_steps
         for k, v in other.times.items():
             self.times[k] = self.times.get(k, 0.0) + v
 
@@ -203,8 +229,8 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
     t0 = time.perf_counter()
     r = problem.residual(z)
     T["residual"] += time.perf_counter() - t0
-    base_tol = options.rtol * problem.force_scale + problem.residual_floor
     last_step = np.inf
+    damped = 0  # consecutive damped steps
     inexact = options.reuse_factorization
     if not np.all(np.isfinite(r)):
         st.message = "residual is not finite at the initial state"
@@ -214,7 +240,7 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
                       "point)")
         return z, st, factor
     for it in range(options.max_iterations + 1):
-        tol = base_tol + (problem.round_off(z) if problem.round_off is not None else 0.0)
+        tol = _tolerance(problem, options, z)
         rnorm = float(np.linalg.norm(r))
         st.residual_history.append(rnorm)
         small_step = last_step <= options.step_tol * (1.0 + np.abs(z).max())
@@ -222,6 +248,11 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
         # driven (ill-conditioned stiff scenes): the iterate is as converged as it gets.
         previous = st.residual_history[-2] if len(st.residual_history) > 1 else np.inf
         stagnated = previous <= tol and rnorm > 0.5 * previous
+        if rnorm <= tol and not (small_step or stagnated) and factor is not None:
+            chord = _chord_step(problem, z, r, factor, options, st)
+            if chord is not None:
+                z, r, rnorm = chord
+                small_step = True
         if rnorm <= tol and (small_step or stagnated):
             st.converged = True
             st.message = "converged"
@@ -264,7 +295,49 @@ def newton(problem: NewtonProblem, z0: np.ndarray, options: NewtonOptions = Newt
         z, r = trial, r_trial
         last_step = float(np.abs(alpha * dz).max())
         st.step_history.append(last_step)
+        damped = damped + 1 if alpha <= DAMPED_STEP else 0
+        if options.max_damped_steps is not None and damped >= options.max_damped_steps:
+            st.residual_history.append(float(np.linalg.norm(r)))
+            st.message = (f"{damped} damped steps in a row (step length ≤ {DAMPED_STEP}): outside the region of "
+                          "fast convergence")
+            return z, st, factor
     return z, st, factor
+
+
+def _tolerance(problem, options, z):
+    """‖r‖ below which z is converged: relative to the force scale, plus the round-off."""
+    own = problem.round_off(z) if problem.round_off is not None else 0.0
+    return options.rtol * problem.force_scale + problem.residual_floor + own
+
+
+def _chord_step(problem, z, r, factor, options, st):
+    """Below the tolerance only the step test is left, and a full Newton step (assembly
+    and factorisation) to pass it would change z by less than the tolerance. A chord
+    step with the factorisation at hand costs one back-substitution: when it is small
+    enough and keeps the residual below the tolerance, it is the converged iterate;
+    otherwise None, and Newton goes on as before."""
+    t0 = time.perf_counter()
+    dz = factor.solve(-r)
+    st.times["solve"] += time.perf_counter() - t0
+    size = float(np.abs(dz).max()) if np.all(np.isfinite(dz)) else np.inf
+    if size > options.step_tol * (1.0 + np.abs(z).max()):
+        return None
+    trial = z + dz
+    if not problem.admissible(trial):
+        return None
+    t0 = time.perf_counter()
+    r_trial = problem.residual(trial)
+    st.times["residual"] += time.perf_counter() - t0
+    tol = _tolerance(problem, options, trial)
+    rnorm = float(np.linalg.norm(r_trial)) if np.all(np.isfinite(r_trial)) else np.inf
+    if rnorm > tol:
+        return None
+    st.iterations += 1
+    st.chord_steps += 1
+    st.residual_history.append(rnorm)
+    st.step_history.append(size)
+    st.step_lengths.append(1.0)
+    return trial, r_trial, rnorm
 
 
 def _krylov_step(problem, z, r, rnorm, factor, options, st):

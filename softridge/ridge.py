@@ -340,7 +340,7 @@ def solve_ridge(
         converged=True,
         level_ridge_heights=tuple(heights),
         level_dofs=tuple(dofs),
-        timings=timings | {"factorizations": stats.factorizations, "krylov_iterations": stats.krylov_iterations},
+        timings=timings | stats.counts(),
         continuation_loads=tuple(rec.loads),
         previous_displacement=previous,
     )
@@ -620,8 +620,7 @@ def resolve_ridge(
         newton_iterations=stats.iterations,
         residual_history=tuple(stats.residual_history),
         wall_time=time.perf_counter() - t_start,
-        timings=dict(stats.times) | {"factorizations": stats.factorizations,
-                                     "krylov_iterations": stats.krylov_iterations},
+        timings=dict(stats.times) | stats.counts(),
         continuation_loads=(),
         previous_displacement=None,
     )

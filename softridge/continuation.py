@@ -1,9 +1,10 @@
 """Continuation: follow r(z; t) = 0 from t = start to a target with an adaptive step.
 
-The one loop for every path softridge follows: the load γ/γ_s from rest (with a tangent
-predictor: the load enters 𝒰 linearly through the point force −(s t/2) u_Y(tip), so
-dz/dt = H⁻¹ (s/2) e_tip, one back-substitution with the factorisation Newton has), and
-the homotopy from one scene's parameters to another's on a fixed mesh (no predictor).
+The one loop for every path softridge follows: the load γ/γ_s from rest (with a
+second-order predictor: the load enters 𝒰 linearly through the point force
+−(s t/2) u_Y(tip), so dz/dt = H⁻¹ (s/2) e_tip, one back-substitution with the
+factorisation Newton has, and d²z/dt² one more), and the homotopy from one scene's
+parameters to another's on a fixed mesh (no predictor).
 """
 
 from __future__ import annotations
@@ -37,6 +38,9 @@ class ContinuationOptions:
         Trial steps (accepted or rejected) at most.
     step_iterations : int
         Newton iterations per step before the step is rejected and halved.
+    damped_steps : int
+        Consecutive damped Newton steps (`softridge.newton.DAMPED_STEP`) after which the
+        step is rejected and halved.
 
     Example
     -------
@@ -52,7 +56,10 @@ class ContinuationOptions:
     # Newton iterations per load step before the step is halved: a step that needs more
     # is cheaper to retry at half the increment than to grind on (on thin layers a long
     # Newton run gains little residual drop per iteration)
-    step_iterations: int = 12
+    step_iterations: int = 16
+    # a Newton run whose line search keeps cutting the step is outside the region of fast
+    # convergence: on thin layers such runs crawl for all their iterations and fail anyway
+    damped_steps: int = 3
 
 
 @dataclasses.dataclass
@@ -150,7 +157,9 @@ def continuation(
     load, z = float(start_load), np.array(z_start, float)
     step = options.initial_step * (target - load)
     step_options = dataclasses.replace(
-        newton_options, max_iterations=min(newton_options.max_iterations, options.step_iterations))
+        newton_options, max_iterations=min(newton_options.max_iterations, options.step_iterations),
+        max_damped_steps=options.damped_steps)
+    just_rejected = False
     for _ in range(options.max_steps):
         if load >= target:
             break
@@ -162,7 +171,7 @@ def continuation(
             if factor is None:  # the first tangent needs the Hessian at the start
                 factor = Factorization(problem.hessian(z), newton_options.backend)
                 stats.factorizations += 1
-            z_pred = _predictor(problem, z, (trial_load - load) * _tangent(problem, z, factor, tangent_rhs))
+            z_pred = _predictor(problem, z, factor, trial_load - load, _tangent(problem, z, factor, tangent_rhs))
         z_new, st, f_new = newton(problem, z_pred, step_options, factor)
         stats.merge(st)
         if st.converged:
@@ -170,11 +179,15 @@ def continuation(
             rec.loads.append(load)
             rec.iterations.append(st.iterations)
             rec.states.append(z)
-            if st.iterations <= options.easy_iterations:
+            # not straight after a rejection: the step just halved would be doubled back
+            # to the size that failed, and fail again
+            if st.iterations <= options.easy_iterations and not just_rejected:
                 step *= options.growth
+            just_rejected = False
         else:
             rec.rejected.append((trial_load, st.message))
             step *= 0.5
+            just_rejected = True
             if step < options.min_step * (target - float(start_load)):
                 raise SolverError(
                     f"{what} stalled at {load:.6g} of {target:.6g}",
@@ -210,16 +223,45 @@ def _tangent(problem, z: np.ndarray, factor, rhs: np.ndarray) -> np.ndarray:
 
 TANGENT_KRYLOV = 10
 PREDICTOR_FRACTIONS = (1.0, 0.5, 0.25, 0.0)
+CURVATURE_DIFFERENCE = 1e-3  # the difference step of D(H t)[t], as a fraction of the load step
 
 
-def _predictor(problem, z: np.ndarray, dz: np.ndarray) -> np.ndarray:
-    """The start of Newton at the new load: z + c·dz for the fraction c in
-    PREDICTOR_FRACTIONS with the smallest residual. On stiff thin layers the linear
-    extrapolation can overshoot into states with far larger residuals than the
-    previous equilibrium, so it is checked before it is used."""
+def _curvature(problem, z: np.ndarray, factor, tangent: np.ndarray, step: float) -> np.ndarray | None:
+    """d²z/dλ² at the converged state, or None where it cannot be had.
+
+    With the load linear in r (r = ∇𝒰(z) − λ f), differentiating r(z(λ); λ) = 0 twice
+    gives H z'' = −D(H z')[z']: the change of the Hessian along the tangent, applied to
+    the tangent. It is taken by a central difference of exact Hessian-vector products over
+    a small fraction of the load step (well inside the admissible states the step itself
+    reaches), and the solve is polished like the tangent's."""
+    eps = CURVATURE_DIFFERENCE * step
+    plus, minus = z + eps * tangent, z - eps * tangent
+    if not (problem.admissible(plus) and problem.admissible(minus)):
+        return None
+    rhs = -(problem.hvp(plus, tangent) - problem.hvp(minus, tangent)) / (2.0 * eps)
+    if not np.all(np.isfinite(rhs)):
+        return None
+    x0 = factor.solve(rhs)
+    curvature, _ = polished_solve(factor, lambda v: problem.hvp(z, v), rhs, x0=x0, rtol=1e-8,
+                                  restart=TANGENT_KRYLOV)
+    return curvature if np.all(np.isfinite(curvature)) else None
+
+
+def _predictor(problem, z: np.ndarray, factor, step: float, tangent: np.ndarray) -> np.ndarray:
+    """The start of Newton at the new load: the second-order Taylor step
+    z + step·z' + ½ step²·z'', or z + c·step·z' for the fraction c in PREDICTOR_FRACTIONS,
+    whichever has the smallest residual. On strongly deformed thin layers the tangent
+    alone misses the path by a tenth of the step and Newton then needs damped steps;
+    the curvature term takes that error down tenfold. Any extrapolation can still
+    overshoot into states with far larger residuals than the previous equilibrium, so
+    each is checked before it is used."""
+    dz = step * tangent
+    candidates = [z + c * dz for c in PREDICTOR_FRACTIONS]
+    curvature = _curvature(problem, z, factor, tangent, step)
+    if curvature is not None:
+        candidates.insert(0, z + dz + 0.5 * step**2 * curvature)
     best, best_norm = z, np.inf
-    for c in PREDICTOR_FRACTIONS:
-        trial = z + c * dz
+    for trial in candidates:
         if not problem.admissible(trial):
             continue
         r = problem.residual(trial)

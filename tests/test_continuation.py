@@ -1,6 +1,9 @@
-"""Load continuation: the tangent predictor, restarts from an intermediate equilibrium,
+"""Load continuation: the tangent and second-order predictors, the step control on thin
+layers, Newton's chord and damped-step exits, restarts from an intermediate equilibrium,
 and the refinement level re-entering the load path where the interpolated coarse
 solution is inadmissible on the finer mesh."""
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -114,5 +117,86 @@ def test_newton_stops_trying_a_stale_factorisation_after_it_fails():
     stale = Factorization(sp.csr_matrix(1e4 * np.eye(n)), "superlu")
     z, stats, _ = newton(problem, np.zeros(n), NewtonOptions(krylov_maxiter=2, backend="superlu"), stale)
     assert stats.converged and np.abs(A @ z + z**3 - b).max() < 1e-9
-    assert stats.factorizations == stats.iterations  # every step after the failed one factorised
+    assert stats.factorizations == stats.iterations - stats.chord_steps  # every step after the failed one factorised
     assert stats.krylov_iterations <= 2 and len(products) <= 3  # one GMRES attempt only
+
+
+def test_the_second_order_predictor_misses_the_path_by_the_cube_of_the_step(scene):
+    """From the equilibrium at λ = 0.6, the tangent prediction z + Δ z' misses the
+    equilibrium at λ + Δ by O(Δ²), the second-order one z + Δ z' + ½ Δ² z'' by O(Δ³):
+    the fitted orders over Δ = 0.02 … 0.08, and the second-order miss is the smaller."""
+    params, disc, material = scene
+    lam = 0.6
+    z, _, _, _ = _solve_to(scene, lam)
+    problem = ridge.newton_problem(disc, material, params.s, lam)
+    factor = Factorization(problem.hessian(z))
+    tangent = cont._tangent(problem, z, factor, ridge._tangent_rhs(disc, params.s))
+    steps = np.array([0.02, 0.04, 0.08])
+    first, second = [], []
+    for d in steps:
+        exact, _, _, _ = _solve_to(scene, lam + d, start=(lam, z))
+        curvature = cont._curvature(problem, z, factor, tangent, d)
+        first.append(np.abs(z + d * tangent - exact).max())
+        second.append(np.abs(z + d * tangent + 0.5 * d**2 * curvature - exact).max())
+    order_first = np.polyfit(np.log(steps), np.log(first), 1)[0]
+    order_second = np.polyfit(np.log(steps), np.log(second), 1)[0]
+    assert abs(order_first - 2.0) < 0.1, first  # measured: 2.02
+    assert abs(order_second - 3.0) < 0.1, second  # measured: 3.02
+    assert all(b < 0.1 * a for a, b in zip(first, second, strict=True)), (first, second)  # measured: 0.011 … 0.044
+
+
+def test_newton_confirms_convergence_by_a_chord_step():
+    """Once the residual is below the tolerance, the step test is passed by a chord step
+    with the factorisation at hand (no new assembly): same solution, one factorisation
+    fewer than plain Newton, and the chord step is counted."""
+    import scipy.sparse as sp
+
+    from softridge.newton import NewtonOptions, NewtonProblem, newton
+
+    assembled = []
+
+    def hessian(z):
+        assembled.append(1)
+        return sp.csr_matrix(np.diag(1.0 + 3.0 * z**2))
+
+    problem = NewtonProblem(residual=lambda z: z + z**3 - 10.0, hessian=hessian,
+                            hvp=lambda z, v: (1.0 + 3.0 * z**2) * v, admissible=lambda z: True,
+                            force_scale=10.0)
+    opts = NewtonOptions(backend="superlu", reuse_factorization=False)
+    z, st, _ = newton(problem, np.array([1.0, 3.0]), opts)
+    assert st.converged and np.abs(z - 2.0).max() < 1e-14
+    assert st.chord_steps == 1 and st.factorizations == len(assembled) == st.iterations - 1
+    assert st.residual_history[-1] <= opts.rtol * problem.force_scale
+
+
+def test_newton_gives_up_after_damped_steps_only_when_asked():
+    """arctan(z) = 0 from z = 1e3: Newton's full steps overshoot and the line search cuts
+    the first three to ≤ 1/8. By default Newton crawls on and converges; with
+    max_damped_steps=3 it stops there, unconverged, and says why."""
+    import scipy.sparse as sp
+
+    from softridge.newton import DAMPED_STEP, NewtonOptions, NewtonProblem, newton
+
+    problem = NewtonProblem(residual=np.arctan, hessian=lambda z: sp.csr_matrix(np.diag(1 / (1 + z**2))),
+                            hvp=lambda z, v: v / (1 + z**2), admissible=lambda z: True, force_scale=1.0)
+    opts = NewtonOptions(backend="superlu", reuse_factorization=False, max_iterations=40)
+    z, st, _ = newton(problem, np.array([1e3]), opts)
+    assert st.converged and abs(z[0]) < 1e-14
+    assert max(st.step_lengths[:3]) <= DAMPED_STEP  # measured: 2⁻¹⁰, 2⁻⁹, 2⁻⁹
+    _, st, _ = newton(problem, np.array([1e3]), dataclasses.replace(opts, max_damped_steps=3))
+    assert not st.converged and st.iterations == 3 and "damped steps" in st.message
+    assert len(st.residual_history) == 4  # the state it stopped at is in the history
+
+
+def test_thin_layer_load_path_takes_few_newton_iterations():
+    """s = 1e3, 82.8°, base mesh: the second-order predictor, giving up on damped Newton
+    runs and not re-growing a step straight after a rejection take the load path in
+    81 Newton iterations (185 with the tangent predictor and 12-iteration rejections)."""
+    params = validate_parameters(1e3, 82.8, "neo-hookean", None)
+    disc = discretize(scene_mesh(params, get_resolution("coarse")))
+    material = as_material("neo-hookean")
+    z, _, stats, rec = _solve_to((params, disc, material), params.gamma_ratio)
+    assert stats.converged and rec.loads[-1] == pytest.approx(params.gamma_ratio)
+    assert stats.iterations <= 100, stats.iterations  # measured: 81
+    assert len(rec.rejected) <= 4, rec.rejected  # measured: 2
+    assert ridge._ridge_height(disc, z) == pytest.approx(2.50205254, abs=1e-7)  # before the change: 2.5020525426

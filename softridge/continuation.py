@@ -200,6 +200,7 @@ def continuation(
                         "suggestion": "try a finer resolution, or for Gent a larger I_m; "
                         "the scene may lie beyond the range where a smooth ridge exists",
                     },
+                    last_state=z,
                 )
     if load < target:  # the step budget ran out before the target: never hand back a partial path as done
         raise SolverError(
@@ -207,7 +208,8 @@ def continuation(
             {"load_reached": load, "target_load": target, "steps": options.max_steps,
              "rejected_steps": rec.rejected, "residual_history": stats.residual_history,
              "last_newton_message": stats.message,
-             "suggestion": "raise ContinuationOptions(max_steps=…), or start from a nearby scene"})
+             "suggestion": "raise ContinuationOptions(max_steps=…), or start from a nearby scene"},
+            last_state=z)
     stats.converged = True
     return z, factor, stats, rec
 

@@ -17,6 +17,10 @@ class SolverError(RuntimeError):
     diagnostics : dict, optional
         Copied into the ``diagnostics`` attribute (a plain, mutable dict: callers that
         catch the error may add to it before re-raising).
+    last_state : ndarray, optional
+        The last equilibrium the solver reached (the ``last_state`` attribute), for a
+        caller to say what the state was when it stopped; kept out of ``diagnostics``,
+        which are printed.
 
     Example
     -------
@@ -25,9 +29,10 @@ class SolverError(RuntimeError):
     'continuation in γ/γ_s stalled Suggestion: try a finer resolution'
     """
 
-    def __init__(self, message: str, diagnostics: dict | None = None):
+    def __init__(self, message: str, diagnostics: dict | None = None, last_state=None):
         self.message = message
         self.diagnostics = dict(diagnostics or {})
+        self.last_state = last_state
         super().__init__(message)
 
     def __str__(self) -> str:  # the suggestion as it stands (callers may refine it)

@@ -290,6 +290,8 @@ def solve_ridge(
                    if material.formulation == "paper" else "")
                 + "a custom Resolution with more base elements per arm (e.g. "
                 "Resolution('dense', 4, 2.0, 1.5, 16.0, 1)) reaches further at higher cost; for Gent a larger I_m")
+        if material.bounds_strain and err.last_state is not None:
+            _note_strain_limit(err, disc, material, err.last_state)
         raise
     heights = [_ridge_height(disc, z)]
     dofs = [disc.n_dofs]
@@ -348,6 +350,30 @@ def solve_ridge(
     return solution
 
 
+STRAIN_LIMIT_MARGIN = 0.01  # a stall with less strain margin than this is at the law's limit
+
+
+def _note_strain_limit(err: SolverError, disc: Discretization, material, z: np.ndarray) -> None:
+    """Say so in ``err`` when the last equilibrium of a stalled path is at the strain bound.
+
+    Then the layer under the contact line is locked at its finite extensibility: on the
+    symmetry axis F = diag(1/b, b), b below the law's stretch limit, so the ridge cannot
+    rise above (b_max − 1) H, and further load only pushes the strain against the bound,
+    where the stiffness diverges and Newton's steps overshoot it."""
+    b = disc.bucketed
+    margin = float(_MARGIN(b.pad(z), b.arrays, material, n_full=b.n_full))
+    height = _ridge_height(disc, z)
+    err.diagnostics.update(strain_margin=margin, ridge_height_reached=height)
+    stretch = getattr(material, "stretch_limit", None)
+    if margin < STRAIN_LIMIT_MARGIN and stretch is not None:
+        err.diagnostics["ridge_height_bound"] = stretch - 1.0
+        err.diagnostics["suggestion"] = (
+            f"the layer is at its extensibility limit: the strain margin (1 − I/I_m) is {margin:.1e} at the "
+            f"last equilibrium (h_r = {height:.4g} H), and on the symmetry axis the stretch is bounded by "
+            f"{stretch:.4g}, so h_r < {stretch - 1.0:.4g} H for I_m = {material.I_m:g}; a larger I_m or a "
+            "smaller s (a thicker layer) gives a ridge the law can carry")
+
+
 def _keep(cache, solution: RidgeSolution, disc: Discretization, factor) -> None:
     """What later gradients and warm re-solves on this solution's mesh reuse."""
     cache.put("discretization", solution.mesh, disc)
@@ -404,7 +430,7 @@ def _reenter_path(levels, fine, path, material, params, newton_options, continua
             lambda lam: newton_problem(fine, material, s, lam), _tangent_rhs(fine, s), start[1], target,
             newton_options, continuation_options, start_load=start[0])
     except SolverError as err:
-        raise SolverError(
+        failed = SolverError(
             f"Newton did not converge on refinement level {fine.mesh.level} ({message}), and the load "
             f"continuation on that level from {start[0]:.6g} failed: {err}",
             err.diagnostics | {
@@ -415,7 +441,11 @@ def _reenter_path(levels, fine, path, material, params, newton_options, continua
                 "suggestion": "the base mesh under-resolves the scene: a custom Resolution with more "
                 "base elements per arm, or resolution='coarse' to inspect it",
             },
-        ) from None
+            last_state=err.last_state,
+        )
+        if material.bounds_strain and err.last_state is not None:
+            _note_strain_limit(failed, fine, material, err.last_state)
+        raise failed from None
     stats.merge(st)
     return z, factor, start[0], rec
 

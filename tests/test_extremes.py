@@ -85,3 +85,18 @@ def test_thinnest_accepted_s_solves(solve):
     # measured: h_r/h_lin − 1 = +1.1e-3, estimate 7.9e-3 of h_r
     assert abs(sol.ridge_height - h_lin) <= sol.error_estimate
     assert abs(sol.tip_angle - 120.0) < 0.2  # measured: 0.067°
+
+
+def test_gent_at_its_extensibility_limit_is_refused_with_the_reason():
+    """Gent I_m = 1 on a thin layer (s = 1e3, 120°): the column under the contact line
+    stretches to the law's limit (b² + b⁻² − 2 < I_m on the symmetry axis: b < 1.618), the
+    load path stalls there, and the SolverError says so: the strain margin at the last
+    equilibrium, its ridge height, and the bound h_r < (b_max − 1) H it cannot pass."""
+    with pytest.raises(softridge.SolverError) as info:
+        softridge.solve_ridge(1e3, 120.0, model="gent", I_m=1.0, resolution="coarse")
+    d = info.value.diagnostics
+    assert d["load_reached"] == pytest.approx(0.650, abs=0.02)  # measured: 0.6504
+    assert 0.0 < d["strain_margin"] < 1e-3  # measured: 1.0e-4
+    assert d["ridge_height_bound"] == pytest.approx((1 + 5**0.5) / 2 - 1, rel=1e-12)
+    assert 0.7 * d["ridge_height_bound"] < d["ridge_height_reached"] < d["ridge_height_bound"]  # measured: 0.491
+    assert "extensibility limit" in str(info.value) and "h_r < 0.618" in str(info.value)

@@ -83,3 +83,24 @@ class Gent(Material):
         0.75
         """
         return 1.0 - I / self.I_m
+
+    @property
+    def stretch_limit(self) -> float:
+        """The largest principal stretch b of a plane, incompressible state, F = diag(1/b, b).
+
+        There I = b² + b⁻² − 2, so I < I_m bounds b by the larger root of
+        b² + b⁻² = I_m + 2. On the symmetry axis under the contact line F has this form,
+        so the ridge of a layer of thickness H is bounded: h_r < (b − 1) H.
+
+        Returns
+        -------
+        float
+
+        Example
+        -------
+        >>> round(Gent(1.0).stretch_limit, 6)  # the golden ratio
+        1.618034
+        """
+        c = self.I_m + 2.0
+        return math.sqrt(0.5 * (c + math.sqrt(c * c - 4.0)))
+

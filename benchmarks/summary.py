@@ -274,7 +274,9 @@ def main() -> str:
         if slow:
             lines += ["Slowest converged scenes (ridge and β for all n, seconds): " + "; ".join(
                 f"{r['model']} {r['theta_s']}° s = {r['s']:g}" + (f" I_m = {r['I_m']:g}" if r["I_m"] else "")
-                + f": {r['time_s']:.0f}" for r in slow) + ".", ""]
+                + f": {r['time_s']:.0f} (version {r.get('version', '≤ 0.2.0')})" for r in slow)
+                + ". Rows of different versions ran on the machines of their day (a rerun of the refused "
+                "scenes keeps the converged rows).", ""]
     sw = _load("sweep.json")
     if sw:
         r = sw["runs"]

@@ -253,8 +253,8 @@ def _predictor(problem, z: np.ndarray, factor, step: float, tangent: np.ndarray)
     """The start of Newton at the new load: the second-order Taylor step
     z + step·z' + ½ step²·z'', or z + c·step·z' for the fraction c in PREDICTOR_FRACTIONS,
     whichever has the smallest residual. On strongly deformed thin layers the tangent
-    alone misses the path by a tenth of the step and Newton then needs damped steps;
-    the curvature term takes that error down tenfold. Any extrapolation can still
+    alone misses the path by enough that Newton needs damped steps; with the curvature
+    term the miss is O(step³) instead of O(step²). Any extrapolation can still
     overshoot into states with far larger residuals than the previous equilibrium, so
     each is checked before it is used."""
     dz = step * tangent

@@ -291,8 +291,10 @@ def main() -> str:
         busy = r["cold_1_worker"].get("cores_busy_in_process")
         lines += ["", f"2 workers: {sw['speedup_2_workers']:.2f}× the speed of one; "
                   f"cache {sw['cache_size_MB']:.1f} MB."
-                  + (f" One sweeping process alone keeps {busy:.2f} cores busy (XLA's threads), which bounds "
-                     f"what a second process can add on {sw['machine']['cores']} cores." if busy else ""), ""]
+                  + (f" One sweeping process alone keeps {busy:.2f} cores busy (XLA's threads)." if busy else "")
+                  + " Worker processes load their kernels from the per-user compilation cache (filled by earlier "
+                  "softridge processes on the machine); a sweep in one process (workers=1) compiles its own, "
+                  "so the ratio mixes the second core with the compilations saved.", ""]
     peer = _load("peer.json")
     if peer:
         lines += ["## A peer side by side: scikit-fem", "",

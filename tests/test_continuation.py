@@ -191,7 +191,7 @@ def test_newton_gives_up_after_damped_steps_only_when_asked():
 def test_thin_layer_load_path_takes_few_newton_iterations():
     """s = 1e3, 82.8°, base mesh: the second-order predictor, giving up on damped Newton
     runs and not re-growing a step straight after a rejection take the load path in
-    81 Newton iterations (185 with the tangent predictor and 12-iteration rejections)."""
+    81 Newton iterations (175 with the tangent predictor and 12-iteration rejections)."""
     params = validate_parameters(1e3, 82.8, "neo-hookean", None)
     disc = discretize(scene_mesh(params, get_resolution("coarse")))
     material = as_material("neo-hookean")

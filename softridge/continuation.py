@@ -215,9 +215,9 @@ def continuation(
 
 
 def _tangent(problem, z: np.ndarray, factor, rhs: np.ndarray) -> np.ndarray:
-    """dz/dλ = H(z)⁻¹ rhs at the converged state. The factorisation may be an older
-    one (Newton reuses it as a preconditioner), so the back-substitution is polished
-    by GMRES on exact Hessian-vector products at z — a handful of them."""
+    """H(z)⁻¹ rhs at the converged state (dz/dλ for rhs = −∂r/∂λ). The factorisation may
+    be an older one (Newton reuses it as a preconditioner), so the back-substitution is
+    polished by GMRES on exact Hessian-vector products at z — a handful of them."""
     t0 = factor.solve(rhs)
     t, _ = polished_solve(factor, lambda v: problem.hvp(z, v), rhs, x0=t0, rtol=1e-8, restart=TANGENT_KRYLOV)
     return t if np.all(np.isfinite(t)) else t0
@@ -235,7 +235,7 @@ def _curvature(problem, z: np.ndarray, factor, tangent: np.ndarray, step: float)
     gives H z'' = −D(H z')[z']: the change of the Hessian along the tangent, applied to
     the tangent. It is taken by a central difference of exact Hessian-vector products over
     a small fraction of the load step (well inside the admissible states the step itself
-    reaches), and the solve is polished like the tangent's."""
+    reaches), and solved like the tangent."""
     eps = CURVATURE_DIFFERENCE * step
     plus, minus = z + eps * tangent, z - eps * tangent
     if not (problem.admissible(plus) and problem.admissible(minus)):
@@ -243,10 +243,7 @@ def _curvature(problem, z: np.ndarray, factor, tangent: np.ndarray, step: float)
     rhs = -(problem.hvp(plus, tangent) - problem.hvp(minus, tangent)) / (2.0 * eps)
     if not np.all(np.isfinite(rhs)):
         return None
-    x0 = factor.solve(rhs)
-    curvature, _ = polished_solve(factor, lambda v: problem.hvp(z, v), rhs, x0=x0, rtol=1e-8,
-                                  restart=TANGENT_KRYLOV)
-    return curvature if np.all(np.isfinite(curvature)) else None
+    return _tangent(problem, z, factor, rhs)
 
 
 def _predictor(problem, z: np.ndarray, factor, step: float, tangent: np.ndarray) -> np.ndarray:

@@ -8,7 +8,8 @@ Jacobian is exact: ∂β/∂n directly, ∂β/∂(material) by one adjoint solve
 (`softridge.sensitivity`). Positive parameters are fitted in log (I_m, A), n within
 bounds.
 
-Cost: each data point is solved cold once; later evaluations change the material only,
+Cost: each data point is solved cold once, started from the solution of the next thicker
+point (data taken in order of s); later evaluations change the material only,
 which keeps the point's mesh, so they are warm Newton re-solves of a few iterations
 (`ridge.solution_for`); a change of n or A needs no solve at all. The fit counts what it
 did and reports it.
@@ -235,9 +236,12 @@ class _Model:
         p = self.physical(x)
         material = self.material_at(p)
         values, jac = np.empty(self.s.size), np.zeros((self.s.size, len(self.fit)))
-        for i, si in enumerate(self.s):
+        neighbour = None
+        for i in np.argsort(self.s, kind="stable"):  # by thickness: a cold solve starts from its neighbour
+            si = self.s[i]
             scene = Scene(float(si), self.theta, material)
-            sol, how = solution_for(scene, self.res, self.cache)
+            sol, how = solution_for(scene, self.res, self.cache, neighbour=neighbour)
+            neighbour = sol
             self.counts[how] += 1
             ls = self.cache.get("sampling", (mesh_key(scene, self.res), self.smp),
                                 lambda sol=sol: line_sampling(sol, self.smp, cache=self.cache))

@@ -31,7 +31,14 @@ class AdjointStats:
     relative_residual: float
 
 
-def adjoint_solve(factor: Factorization, hvp, rhs: np.ndarray, rtol: float = 1e-12) -> tuple[np.ndarray, AdjointStats]:
+# The relative residual asked of the adjoint: above the round-off floor of the exact
+# Hessian-vector products, which on thin layers (κ(H) ~ 1e10) lies at a few 1e-12: asked
+# for less, GMRES spends its whole budget at the floor for no change in the gradient.
+ADJOINT_RTOL = 1e-10
+
+
+def adjoint_solve(factor: Factorization, hvp, rhs: np.ndarray,
+                  rtol: float = ADJOINT_RTOL) -> tuple[np.ndarray, AdjointStats]:
     """λ with H λ = rhs (H symmetric, so the adjoint system is the tangent system).
 
     Parameters

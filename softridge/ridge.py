@@ -668,13 +668,14 @@ def _error_estimate(heights: list) -> float:
     return abs(heights[-1] - heights[-2]) if len(heights) > 1 else float("nan")
 
 
-def solution_for(scene, resolution="default", cache=None) -> tuple[RidgeSolution, str]:
+def solution_for(scene, resolution="default", cache=None, neighbour=None) -> tuple[RidgeSolution, str]:
     """The solution of a scene, reusing what ``cache`` holds.
 
     The cached solution of this very scene; else a warm re-solve (`resolve_ridge`) from
     the nearest cached scene of the same law and formulation that has the very mesh a
     cold solve would build (same s, resolution and ridge width: a fit changing I_m, or
-    θ_S with γ/γ_s ≤ 1); else a cold solve. The result is cached under the scene.
+    θ_S with γ/γ_s ≤ 1); else a cold solve, started from ``neighbour`` when one is
+    given. The result is cached under the scene.
 
     Parameters
     ----------
@@ -682,6 +683,9 @@ def solution_for(scene, resolution="default", cache=None) -> tuple[RidgeSolution
     resolution : str or Resolution
     cache : SolverCache, optional
         Default: `default_cache()`.
+    neighbour : RidgeSolution, optional
+        A solution of a nearby scene of the same law (the previous thickness of a data
+        set): the cold solve's ``initial_guess``.
 
     Returns
     -------
@@ -724,7 +728,7 @@ def solution_for(scene, resolution="default", cache=None) -> tuple[RidgeSolution
         except SolverError:
             sol = None
     if sol is None:
-        sol = solve_ridge(scene, resolution=res, cache=cache)
+        sol = solve_ridge(scene, resolution=res, cache=cache, initial_guess=neighbour)
     cache.put("solution", key, sol)
     return sol, how
 

@@ -147,8 +147,9 @@ class SolutionStandIn:
         """Forget the calls (the fixture is shared by a test's examples: call this first)."""
         self.calls, self.failed = [], []
 
-    def __call__(self, scene, resolution="default", cache=None):
+    def __call__(self, scene, resolution="default", cache=None, neighbour=None):
         assert isinstance(scene, Scene), f"solution_for got {scene!r}, not a Scene"
+        assert neighbour is None or isinstance(neighbour, RidgeSolution)
         res = get_resolution(resolution)
         resolve_cache(cache)
         self.calls.append(scene)

@@ -110,6 +110,22 @@ def test_fit_recovers_the_parameters_that_made_the_data(synthetic):
     assert res.evaluations < 20
 
 
+def test_the_fits_cold_solves_start_from_the_thicker_neighbour():
+    """Points the cache does not hold are solved in order of s (whatever the data's order),
+    each from the solution of the next thicker point (solve_ridge's initial_guess), and
+    reach the discrete solution a solve from rest finds."""
+    cache = softridge.SolverCache()
+    s = np.array([1.9, 1.0])
+    res = softridge.fit_beta((s, np.array([0.1, 0.1])), fit=("n",), theta_s=120.0, model="neo-hookean",
+                             resolution="coarse", cache=cache)
+    assert res.cold_solves == 2 and res.warm_solves == 0
+    solutions = {key[0].s: sol for key, sol in cache.items("solution")}
+    assert not solutions[1.0].timings["warm_start"] and solutions[1.9].timings["warm_start"]
+    rest = softridge.solve_ridge(1.9, 120.0, resolution="coarse", cache=softridge.SolverCache())
+    assert not rest.timings["warm_start"]
+    assert solutions[1.9].ridge_height == pytest.approx(rest.ridge_height, rel=1e-11)  # the tolerance; measured 4.4e-16
+
+
 def test_fit_input_errors(synthetic):
     with pytest.raises(ValueError, match=r"^fit: unknown parameter 'I_m' for the neo-hookean law; "
                                          r"choose from \('n', 'amplitude'\)$"):

@@ -52,6 +52,25 @@ def test_gradients_match_central_differences(s, theta, n, model, I_m):
         assert float(g) == pytest.approx(fd, rel=GRAD_RTOL), name
 
 
+def test_the_adjoint_stops_at_its_tolerance_above_the_round_off_floor():
+    """On a thin Gent layer the exact Hessian-vector products leave a relative residual of
+    a few 1e-12 that GMRES cannot go below: asked for 1e-12 it ground through its budget
+    there (measured 25 iterations to 2.2e-12); at ADJOINT_RTOL the preconditioned solve
+    is done in one (measured) and lands at the same floor."""
+    from softridge import implicit, sensitivity
+
+    sol, _ = solution_for(as_scene(300.0, 120.0, I_m=10.0), "coarse")
+    disc, z, factor, hvp = sensitivity.adjoint_parts(sol, softridge.default_cache())
+    tip = np.zeros(z.size)
+    tip[int(disc.arrays.tip_uy)] = 1.0
+    lam, stats = implicit.adjoint_solve(factor, hvp, tip)
+    assert stats.krylov_iterations <= 3
+    assert stats.relative_residual <= implicit.ADJOINT_RTOL  # measured: 2.2e-12
+    tight, tight_stats = implicit.adjoint_solve(factor, hvp, tip, rtol=1e-12)
+    assert tight_stats.krylov_iterations > 5 * max(stats.krylov_iterations, 1)  # the grind the default avoids
+    assert np.linalg.norm(lam - tight) <= 1e-11 * np.linalg.norm(tight)  # measured: 1.3e-13
+
+
 def test_warm_resolve_equals_cold_solve():
     """A re-solve on the same mesh reaches the discrete solution a cold solve finds."""
     cold = softridge.solve_ridge(300.0, 120.0, model="gent", I_m=12.0, resolution="coarse")

@@ -32,7 +32,6 @@ benchmarks/results/peer.json.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import statistics
@@ -309,8 +308,7 @@ def solve_softridge(resolution: str) -> dict:
     softridge.enable_x64()
     t0 = time.perf_counter()
     # the paper's W, the form the scikit-fem code assembles (same discrete problem)
-    res = dataclasses.replace(softridge.resolution.get_resolution(resolution), formulation="paper")
-    sol = softridge.solve_ridge(S, THETA_S, resolution=res)
+    sol = softridge.solve_ridge(S, THETA_S, material=softridge.NeoHookean(formulation="paper"), resolution=resolution)
     wall = time.perf_counter() - t0
     return {"dofs": sol.dofs, "ridge_height": sol.ridge_height, "newton_iterations": sol.newton_iterations,
             "continuation_loads": list(sol.continuation_loads), "level_dofs": list(sol.level_dofs),

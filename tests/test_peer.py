@@ -53,3 +53,16 @@ def test_same_ridge_height_at_small_load(small):
     assert st.converged
     h_sr = z[int(disc.arrays.tip_uy)]
     assert abs(x[problem.tip_uy] - h_sr) <= 2e-14 * abs(h_sr)  # measured: 3.7e-15
+
+
+def test_the_benchmarks_two_schedules_give_the_same_ridge():
+    """The whole scene of the benchmark (θ_S = 120°, s = 1, coarse: load path on the base mesh,
+    one refinement) solved by softridge and by scikit-fem on softridge's schedule: the same
+    ridge height on every level — the peer check end to end, and the benchmark's softridge
+    run kept in step with the library's API."""
+    ours = bench_peer.solve_softridge("coarse")
+    theirs = bench_peer.solve_skfem_levels("coarse")
+    assert ours["dofs"] == theirs["dofs"]
+    assert len(ours["level_ridge_heights"]) == len(theirs["level_ridge_heights"]) == 2
+    for h_sr, h_fem in zip(ours["level_ridge_heights"], theirs["level_ridge_heights"], strict=True):
+        assert abs(h_sr - h_fem) <= 1e-13 * abs(h_sr)  # measured: 4.2e-15 (base mesh), 7.9e-15 (level 1)

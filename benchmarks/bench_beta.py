@@ -31,7 +31,6 @@ Writes benchmarks/results/beta.json and results/beta_cost.png and prints a summa
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import statistics
 import subprocess
@@ -151,9 +150,7 @@ def _estimate_inputs(sol, cache=None):
     cache = resolve_cache(cache)
     smp = sampling_for(sol.resolution)
     ls = line_sampling(sol, smp, cache=cache)
-    half = max(2, smp.lines_per_octave // 2 + (smp.lines_per_octave // 2) % 2)
-    ls_coarse = line_sampling(sol, dataclasses.replace(smp, lines_per_octave=half, points=max(8, smp.points // 2)),
-                              cache=cache)
+    ls_coarse = line_sampling(sol, smp.halved(), cache=cache)
     coarse_mesh = cache.get("coarse_mesh", sol.mesh, lambda: coarsen(sol.mesh))
     fields = (sol.displacement, sol.previous_displacement[: coarse_mesh.n_nodes])
     return fields, (ls, resample(ls, coarse_mesh, cache)), ls_coarse

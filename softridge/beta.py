@@ -195,9 +195,7 @@ def beta(s, theta_s=None, n=None, material=None, I_m=None, *, model=None, soluti
     t0 = time.perf_counter()
     smp = sampling_for(solution.resolution, sampling)
     ls = line_sampling(solution, smp, cache=cache)
-    half = max(2, smp.lines_per_octave // 2 + (smp.lines_per_octave // 2) % 2)
-    coarse = dataclasses.replace(smp, lines_per_octave=half, points=max(8, smp.points // 2))
-    ls_coarse = line_sampling(solution, coarse, cache=cache)
+    ls_coarse = line_sampling(solution, smp.halved(), cache=cache)
     g = solution.scene.gamma_ratio
     s = solution.s
     # the solution and its next-coarser level (its own field on its own mesh, read back

@@ -95,6 +95,22 @@ class Sampling:
         if not self.first_depth > 0:
             raise ValueError(f"first_depth must be > 0, got {self.first_depth}")
 
+    def halved(self) -> "Sampling":
+        """The coarser sampling of the error estimate: half the lines (kept even, ≥ 2) and
+        half the points (≥ 8) — the difference of β between the two is its sampling error.
+
+        Returns
+        -------
+        Sampling
+
+        Example
+        -------
+        >>> Sampling(8, 240).halved()
+        Sampling(lines_per_octave=4, points=120, first_depth=4.0)
+        """
+        half = self.lines_per_octave // 2
+        return dataclasses.replace(self, lines_per_octave=max(2, half + half % 2), points=max(8, self.points // 2))
+
 
 # (8, 240) converges the Simpson rule in ln depth across element rows where the
 # recovered metric has kinks: the lines converge slowly for thin layers and sharp ridges.

@@ -185,3 +185,14 @@ def test_mesh_error_part_compares_the_previous_level_on_its_own_mesh(solve):
     # measured: 5.9e-4 against a change of 3.8e-4; the whole estimate 2.7e-3
     assert 0.5 * change < b_d.error_parts[0]["mesh"] < 2.0 * change
     assert b_d.error_estimate[0] > change
+
+
+def test_the_estimates_coarser_sampling_halves_lines_and_points():
+    """`Sampling.halved`, the sampling error's comparison (softridge.beta): half the lines per
+    octave, kept even and ≥ 2 (Simpson on every octave), half the points, ≥ 8."""
+    from softridge.dissipation import SAMPLINGS, Sampling
+
+    assert {name: (h.lines_per_octave, h.points) for name, h in
+            ((name, smp.halved()) for name, smp in SAMPLINGS.items())} == {
+        "coarse": (2, 50), "default": (4, 120), "fine": (6, 180)}
+    assert Sampling(6, 9, first_depth=2.0).halved() == Sampling(4, 8, first_depth=2.0)  # 3 lines → 4; 4 points → 8

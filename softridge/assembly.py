@@ -331,7 +331,7 @@ def bucketed_arrays(disc: Discretization) -> BucketedArrays:
     >>> disc = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])))
     >>> b = disc.bucketed
     >>> (b.n_dofs, b.size, b.n_full), b.arrays.elem_u.shape
-    ((327, 392, 448), (80, 12))
+    ((327, 471, 538), (96, 12))
     """
     a = disc.arrays
     n, n_full = disc.n_dofs, disc.n_full
@@ -340,7 +340,10 @@ def bucketed_arrays(disc: Discretization) -> BucketedArrays:
     # The element count picks the bucket; the other sizes follow it in proportion (with
     # the largest ratio the scene meshes show), so that the meshes of one bucket share
     # every padded shape, not only some of them. A size beyond its share gets its own.
-    ne_b, ns_b = bucket(ne), bucket(ns, per_octave=2)
+    # Two buckets per octave: up to 50 % padded elements cost little beside the
+    # factorisation (which sees the real Hessian only), and every bucket fewer is a set
+    # of Newton kernels fewer to compile across the scenes of a sweep.
+    ne_b, ns_b = bucket(ne, per_octave=2), bucket(ns, per_octave=2)
     n_b = bucket_following(n, ne_b, DOFS_PER_ELEMENT)
     full_b = bucket_following(n_full + 1, ne_b, FULL_PER_ELEMENT)
     spare = full_b - 1  # a full-vector slot that only padding reads and writes

@@ -402,7 +402,8 @@ def check_against_softridge(mesh, problem: PeerProblem) -> dict:
 
     import softridge
     from softridge.assembly import discretize
-    from softridge.energy import hessian_values, residual
+    from softridge.blockwise import hessian_values
+    from softridge.energy import residual
     from softridge.materials import NeoHookean
 
     softridge.enable_x64()
@@ -415,7 +416,7 @@ def check_against_softridge(mesh, problem: PeerProblem) -> dict:
     z = x[sk_free]
     a, nf = disc.arrays, disc.n_full
     r_sr = np.asarray(residual(jnp.asarray(z), a, NeoHookean(formulation="paper"), S, LOAD, n_full=nf))
-    H_sr = disc.csr(np.asarray(hessian_values(jnp.asarray(z), a, NeoHookean(formulation="paper"), S, n_full=nf)))
+    H_sr = disc.csr(hessian_values(disc, NeoHookean(formulation="paper"), S, z))
     r_sk = problem.residual(x, LOAD)[perm]
     H_sk = problem.tangent(x)[perm][:, perm]
     return {"same_constraints": same_constraints,

@@ -95,6 +95,11 @@ class Discretization:
         """These arrays padded to size buckets (`bucketed_arrays`), built on first use."""
         return bucketed_arrays(self)
 
+    @functools.cached_property
+    def blocks(self) -> "BlockArrays":
+        """These arrays cut into fixed-size blocks (`block_arrays`), built on first use."""
+        return block_arrays(self)
+
     def reduce(self, u: np.ndarray, p: np.ndarray) -> np.ndarray:
         """Nodal fields → the reduced vector z (the constrained components are dropped).
 
@@ -145,7 +150,7 @@ class Discretization:
         Parameters
         ----------
         data : ndarray (nnz,)
-            Values per CSR slot (`softridge.energy.hessian_values`).
+            Values per CSR slot (`softridge.blockwise.hessian_values`).
 
         Returns
         -------
@@ -258,7 +263,11 @@ def discretize(mesh: Mesh) -> Discretization:
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class BucketedArrays:
-    """A discretisation's arrays padded to size buckets, for the Newton kernels.
+    """A discretisation's arrays padded to size buckets, for the whole-mesh residual.
+
+    What the implicit gradient contracts with its adjoint (`softridge.sensitivity`,
+    differentiated in s, θ_S and the material); Newton itself runs block by block
+    (`BlockArrays`).
 
     A jitted kernel compiles once per array shape: padding every size (elements,
     surface edges, unknowns, the full vector, Hessian entries and slots) up to its
@@ -340,9 +349,8 @@ def bucketed_arrays(disc: Discretization) -> BucketedArrays:
     # The element count picks the bucket; the other sizes follow it in proportion (with
     # the largest ratio the scene meshes show), so that the meshes of one bucket share
     # every padded shape, not only some of them. A size beyond its share gets its own.
-    # Two buckets per octave: up to 50 % padded elements cost little beside the
-    # factorisation (which sees the real Hessian only), and every bucket fewer is a set
-    # of Newton kernels fewer to compile across the scenes of a sweep.
+    # Two buckets per octave: up to 50 % padded elements cost little beside the adjoint
+    # solve, and every bucket fewer is a gradient kernel fewer to compile across a fit.
     ne_b, ns_b = bucket(ne, per_octave=2), bucket(ns, per_octave=2)
     n_b = bucket_following(n, ne_b, DOFS_PER_ELEMENT)
     full_b = bucket_following(n_full + 1, ne_b, FULL_PER_ELEMENT)
@@ -372,3 +380,100 @@ def bucketed_arrays(disc: Discretization) -> BucketedArrays:
         csr_indices=to_device(grow(a.csr_indices, nnz_b, 0), np.int32),
     )
     return BucketedArrays(arrays=arrays, n_full=full_b, n_dofs=n, nnz=nnz, size=n_b)
+
+
+# Elements and surface edges per block of the blockwise Newton kernels
+# (softridge.blockwise): one compiled kernel serves every mesh. Small blocks, because most
+# Newton steps run in the continuation on base meshes of a few hundred elements, which
+# larger blocks (faster per element) would mostly pad.
+ELEMENT_BLOCK = 256
+EDGE_BLOCK = 128
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class BlockArrays:
+    """A discretisation's element and surface-edge data cut into blocks of fixed size.
+
+    A jitted kernel compiles once per array shape, so kernels that see one block of
+    `ELEMENT_BLOCK` elements and `EDGE_BLOCK` surface edges at a time compile once for
+    every mesh (`softridge.blockwise`). The last block of each kind is padded: padded
+    elements have zero quadrature weights and gradients, padded edges are straight unit
+    edges at rest, and every padded index points at the spare slot ``n_full`` of the full
+    vector (one entry longer than the real one), which is dropped on the way out.
+
+    Parameters
+    ----------
+    n_blocks : int
+        Blocks per call: the larger of the element and the edge block counts (a kind that
+        has fewer blocks gets all-padding ones).
+    element_dofs : ndarray (n_blocks, ELEMENT_BLOCK, 15) of int
+        Full-vector index of (u_X, u_Y) of each P2 node, then p of each vertex.
+    edge_dofs : ndarray (n_blocks, EDGE_BLOCK, 6) of int
+        Full-vector index of (u_X, u_Y) of each surface-edge node.
+    grad_N, weights, edge_dX : tuple of jax.Array, one per block
+        As in `MeshArrays`, per block.
+    hess_keep, hess_slot : ndarray of int
+        Hessian entries that touch two unknowns (numbered over all real element blocks
+        15×15, then all real edge blocks 6×6) and their CSR slot.
+    n_elements, n_edges : int
+        The real numbers of elements and surface edges.
+    tip_uy : int
+        Position of u_Y(0, 1) in the reduced vector.
+    """
+
+    n_blocks: int
+    element_dofs: np.ndarray
+    edge_dofs: np.ndarray
+    grad_N: tuple
+    weights: tuple
+    edge_dX: tuple
+    hess_keep: np.ndarray
+    hess_slot: np.ndarray
+    n_elements: int
+    n_edges: int
+    tip_uy: int
+
+
+def block_arrays(disc: Discretization) -> BlockArrays:
+    """The element and edge data of ``disc`` in blocks of fixed size (see `BlockArrays`).
+
+    Parameters
+    ----------
+    disc : Discretization
+
+    Returns
+    -------
+    BlockArrays
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from softridge.mesh import graded_mesh
+    >>> blocks = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0]))).blocks
+    >>> blocks.n_blocks, blocks.element_dofs.shape, blocks.edge_dofs.shape
+    (1, (1, 256, 15), (1, 128, 6))
+    """
+    a = disc.arrays
+    ne, ns = a.elem_u.shape[0], a.edge_u.shape[0]
+    nb = max(-(-ne // ELEMENT_BLOCK), -(-ns // EDGE_BLOCK))
+    spare = disc.n_full
+
+    def blocked(x, size, fill):
+        x = np.asarray(x)
+        pad = np.full((nb * size - x.shape[0],) + x.shape[1:], fill, dtype=x.dtype)
+        return np.concatenate([x, pad]).reshape((nb, size) + x.shape[1:])
+
+    elem_dofs = np.concatenate([np.asarray(a.elem_u), np.asarray(a.elem_p)], axis=1).astype(np.intp)
+    return BlockArrays(
+        n_blocks=nb,
+        element_dofs=blocked(elem_dofs, ELEMENT_BLOCK, spare),
+        edge_dofs=blocked(np.asarray(a.edge_u, np.intp), EDGE_BLOCK, spare),
+        grad_N=tuple(to_device(g) for g in blocked(a.grad_N, ELEMENT_BLOCK, 0.0)),
+        weights=tuple(to_device(w) for w in blocked(a.weights, ELEMENT_BLOCK, 0.0)),
+        edge_dX=tuple(to_device(d) for d in blocked(a.edge_dX, EDGE_BLOCK, 1.0)),
+        hess_keep=np.asarray(a.hess_keep, np.intp),
+        hess_slot=np.asarray(a.hess_slot, np.intp),
+        n_elements=ne,
+        n_edges=ns,
+        tip_uy=int(a.tip_uy),
+    )

@@ -23,7 +23,7 @@ def _full(z: jax.Array, a: MeshArrays, n_full: int) -> jax.Array:
     return jnp.zeros(n_full, z.dtype).at[a.free].set(z)
 
 
-def _element_energy(material, ue, pe, grad_N, w, p1q):
+def element_energy(material, ue, pe, grad_N, w, p1q):
     """Bulk energy of one triangle. ue: (12,), pe: (3,), grad_N: (nq, 6, 2)."""
     u = ue.reshape(6, 2)
     grad_u = jnp.einsum("ai,qaj->qij", u, grad_N)  # ∂u_i/∂X_j at each quadrature point
@@ -33,11 +33,18 @@ def _element_energy(material, ue, pe, grad_N, w, p1q):
     return jnp.dot(w, W)
 
 
-def _edge_energy(ue, dX, dN, w):
+def edge_energy(ue, dX, dN, w):
     """∫ (λ_s − 1) dX over one straight surface edge, parametrised by t ∈ [0, 1]."""
     u = ue.reshape(3, 2)
     dx_dt = jnp.array([dX, 0.0]) + dN @ u  # (nqe, 2)
     return jnp.dot(w, jnp.sqrt(jnp.sum(dx_dt * dx_dt, axis=-1))) - dX
+
+
+def quadrature_strain_margins(ue, grad_N, material):
+    """`Material.strain_margin` at every quadrature point: (ne, nq) from ue (ne, 12)."""
+    u = ue.reshape(ue.shape[0], 6, 2)
+    F = jnp.eye(2) + jnp.einsum("eai,eqaj->eqij", u, grad_N)
+    return jax.vmap(jax.vmap(material.strain_margin))(F)
 
 
 def element_local(z, a: MeshArrays, n_full: int):
@@ -102,10 +109,10 @@ def total_energy(z, a: MeshArrays, material, s, load, n_full: int):
     True
     """
     ue, pe, se = element_local(z, a, n_full)
-    bulk = jax.vmap(partial(_element_energy, material), in_axes=(0, 0, 0, 0, None))(
+    bulk = jax.vmap(partial(element_energy, material), in_axes=(0, 0, 0, 0, None))(
         ue, pe, a.grad_N, a.weights, a.p1_at_q
     )
-    surf = jax.vmap(_edge_energy, in_axes=(0, 0, None, None))(se, a.edge_dX, a.edge_dN, a.edge_w)
+    surf = jax.vmap(edge_energy, in_axes=(0, 0, None, None))(se, a.edge_dX, a.edge_dN, a.edge_w)
     work = 0.5 * s * load * z[a.tip_uy]
     return jnp.sum(bulk) + s * jnp.sum(surf) - work
 
@@ -137,98 +144,3 @@ def residual(z, a: MeshArrays, material, s, load, n_full: int):
     -0.5
     """
     return jax.grad(total_energy)(z, a, material, s, load, n_full)
-
-
-@partial(jax.jit, static_argnames=("n_full",))
-def hessian_vector_product(z, v, a: MeshArrays, material, s, load, n_full: int):
-    """(∂²𝒰/∂z²) v by forward-over-reverse differentiation (one jvp of the residual).
-
-    Exact, matrix-free: what GMRES iterates on in Newton, the continuation tangent and
-    the adjoint.
-
-    Parameters
-    ----------
-    z : jax.Array (n_dofs,)
-        The state at which the Hessian is taken.
-    v : jax.Array (n_dofs,)
-        The direction.
-    a, material, s, load, n_full
-        As for `total_energy`.
-
-    Returns
-    -------
-    jax.Array (n_dofs,)
-
-    Example
-    -------
-    >>> hessian_vector_product(z, v, disc.arrays, NeoHookean(), 1.0, 1.0, n_full=disc.n_full)  # doctest: +SKIP
-    """
-    return jax.jvp(lambda x: residual(x, a, material, s, load, n_full), (z,), (v,))[1]
-
-
-@partial(jax.jit, static_argnames=("n_full",))
-def hessian_values(z, a: MeshArrays, material, s, n_full: int):
-    """CSR data of the reduced Hessian ∂²𝒰/∂z² in the fixed pattern of `Discretization`.
-
-    Element and edge Hessians by `jax.hessian`, vmapped, then summed into their CSR
-    slots; the load enters 𝒰 linearly, so it does not appear here.
-
-    Parameters
-    ----------
-    z, a, material, s, n_full
-        As for `total_energy`.
-
-    Returns
-    -------
-    jax.Array (nnz,)
-        For `Discretization.csr`.
-
-    Example
-    -------
-    >>> data = hessian_values(z, disc.arrays, NeoHookean(), 1.0, n_full=disc.n_full)  # doctest: +SKIP
-    >>> H = disc.csr(np.asarray(data))                                               # doctest: +SKIP
-    """
-    ue, pe, se = element_local(z, a, n_full)
-
-    def elem(x, grad_N, w):
-        return _element_energy(material, x[:12], x[12:], grad_N, w, a.p1_at_q)
-
-    x = jnp.concatenate([ue, pe], axis=1)
-    He = jax.vmap(jax.hessian(elem))(x, a.grad_N, a.weights)  # (ne, 15, 15)
-    Hs = s * jax.vmap(jax.hessian(_edge_energy), in_axes=(0, 0, None, None))(se, a.edge_dX, a.edge_dN, a.edge_w)
-    flat = jnp.concatenate([He.reshape(-1), Hs.reshape(-1)])
-    return jax.ops.segment_sum(flat[a.hess_keep], a.hess_slot, num_segments=a.csr_indices.shape[0])
-
-
-@partial(jax.jit, static_argnames=("n_full",))
-def strain_margin(z, a: MeshArrays, material, n_full: int):
-    """Smallest admissibility margin over all quadrature points (`Material.strain_margin`).
-
-    Gent: 1 − I/I_m; isochoric forms: det F; the minimum of both where both apply.
-
-    Parameters
-    ----------
-    z, a, material, n_full
-        As for `total_energy`.
-
-    Returns
-    -------
-    jax.Array
-        A scalar, positive while the state is admissible.
-
-    Example
-    -------
-    >>> import numpy as np
-    >>> from softridge.assembly import discretize
-    >>> from softridge.materials import NeoHookean
-    >>> from softridge.mesh import graded_mesh
-    >>> disc = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])))
-    >>> float(strain_margin(np.zeros(disc.n_dofs), disc.arrays, NeoHookean(), n_full=disc.n_full))  # det F at rest
-    1.0
-    """
-    ue, _, _ = element_local(z, a, n_full)
-    u = ue.reshape(ue.shape[0], 6, 2)
-    F = jnp.eye(2) + jnp.einsum("eai,eqaj->eqij", u, a.grad_N)
-    margin = jax.vmap(jax.vmap(material.strain_margin))(F)
-    # elements of zero weight are padding (assembly.BucketedArrays): they do not count
-    return jnp.min(jnp.where(a.weights > 0.0, margin, jnp.inf))

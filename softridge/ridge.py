@@ -20,10 +20,9 @@ import time
 import jax
 import numpy as np
 
+from . import blockwise
 from .assembly import Discretization, discretize
-from .compilation import traced_once
 from .continuation import ContinuationOptions, ContinuationRecord, continuation
-from .energy import hessian_values, hessian_vector_product, residual, strain_margin
 from .errors import SolverError
 from .linsolve import Factorization
 from .materials import as_material
@@ -35,13 +34,6 @@ from .solution import RidgeSolution, tip_angle
 from .solver_cache import resolve_cache
 
 THIN_LAYER_S = 1e3  # above it a stalled continuation is told about the base-mesh limit
-
-
-# The kernels Newton evaluates, their traced modules kept across processes where the
-# persistent compilation cache is on (tracing three mesh levels is most of a cold solve
-# whose code is cached); the jitted functions themselves are what gets differentiated.
-_RESIDUAL, _HESSIAN, _HVP, _MARGIN = (traced_once(f, static_argnames=("n_full",))
-                                      for f in (residual, hessian_values, hessian_vector_product, strain_margin))
 
 
 def _require_x64() -> None:
@@ -78,14 +70,11 @@ def newton_problem(disc: Discretization, material, s: float, load: float) -> New
     >>> problem = newton_problem(disc, NeoHookean(), 1.0, 1.0)      # doctest: +SKIP
     >>> z, stats, factor = newton(problem, z0)                      # doctest: +SKIP
     """
-    # the kernels run on the bucketed arrays (scenes of similar mesh size share their
-    # compilation); the state goes in padded and the outputs come back cut to size
-    b = disc.bucketed
-    a, nf, n = b.arrays, b.n_full, b.n_dofs
+    # the kernels run block by block (blockwise): every mesh shares their compilation
     checks_strain = material.checks_admissibility
 
     def res(z):
-        return np.asarray(_RESIDUAL(b.pad(z), a, material, s, load, n_full=nf))[:n]
+        return blockwise.residual(disc, material, s, load, z)
 
     def hess(z):
         return hessian_matrix(disc, material, s, z)
@@ -94,7 +83,7 @@ def newton_problem(disc: Discretization, material, s: float, load: float) -> New
         return hessian_vector_product_at(disc, material, s, load, z, v)
 
     def admissible(z):
-        return (not checks_strain) or float(_MARGIN(b.pad(z), a, material, n_full=nf)) > 0.0
+        return (not checks_strain) or blockwise.strain_margin(disc, material, z) > 0.0
 
     # Surface-tension forces of size s cancel node by node: their round-off sets a floor.
     floor = 1e-14 * (1.0 + s) * np.sqrt(disc.n_dofs)
@@ -132,13 +121,12 @@ def hessian_matrix(disc: Discretization, material, s: float, z: np.ndarray):
     -------
     >>> H = hessian_matrix(disc, NeoHookean(), 1.0, z)      # doctest: +SKIP
     """
-    b = disc.bucketed
-    return disc.csr(np.asarray(_HESSIAN(b.pad(z), b.arrays, material, s, n_full=b.n_full))[: b.nnz])
+    return disc.csr(blockwise.hessian_values(disc, material, s, z))
 
 
 def hessian_vector_product_at(disc: Discretization, material, s: float, load: float, z: np.ndarray,
                               v: np.ndarray) -> np.ndarray:
-    """(∂²𝒰/∂z²) v at z, exact (one jvp of the residual), on the bucketed arrays.
+    """(∂²𝒰/∂z²) v at z, exact (one jvp of the residual), block by block (`blockwise`).
 
     Parameters
     ----------
@@ -159,8 +147,7 @@ def hessian_vector_product_at(disc: Discretization, material, s: float, load: fl
     -------
     >>> hv = hessian_vector_product_at(disc, NeoHookean(), 1.0, 1.0, z, v)      # doctest: +SKIP
     """
-    b = disc.bucketed
-    return np.asarray(_HVP(b.pad(z), b.pad(v), b.arrays, material, s, load, n_full=b.n_full))[: b.n_dofs]
+    return blockwise.hessian_vector_product(disc, material, s, z, v)
 
 
 def _tangent_rhs(disc: Discretization, s: float) -> np.ndarray:
@@ -360,8 +347,7 @@ def _note_strain_limit(err: SolverError, disc: Discretization, material, z: np.n
     symmetry axis F = diag(1/b, b), b below the law's stretch limit, so the ridge cannot
     rise above (b_max − 1) H, and further load only pushes the strain against the bound,
     where the stiffness diverges and Newton's steps overshoot it."""
-    b = disc.bucketed
-    margin = float(_MARGIN(b.pad(z), b.arrays, material, n_full=b.n_full))
+    margin = blockwise.strain_margin(disc, material, z)
     height = _ridge_height(disc, z)
     err.diagnostics.update(strain_margin=margin, ridge_height_reached=height)
     stretch = getattr(material, "stretch_limit", None)

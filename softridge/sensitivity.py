@@ -65,7 +65,7 @@ def adjoint_parts(solution: RidgeSolution, cache):
     factor = factorization(solution, cache)
     sc = solution.scene
 
-    def hvp(v):  # the Newton kernel itself (bucketed, shared with the solve)
+    def hvp(v):  # the Newton kernel itself (block by block, shared with the solve)
         return hessian_vector_product_at(disc, sc.material, sc.s, sc.gamma_ratio, z, v)
 
     return disc, z, factor, hvp

@@ -92,6 +92,9 @@ def test_off_is_plain_jit(monkeypatch):
     assert float(once(jnp.ones(2), (3.0, 1.0), power=2)[0]) == 4.0 and traces == [(2,)]
 
 
+# JAX's names of the traces of the Newton kernels (softridge.blockwise)
+NEWTON_KERNELS = {"block_forces", "block_hessians", "block_hessian_vector_products", "block_strain_margin"}
+
 _SOLVE = r"""
 import json, sys
 from jax._src import monitoring
@@ -112,7 +115,7 @@ def test_a_cold_solve_traces_no_newton_kernel_the_first_process_traced(tmp_path,
     env = {k: v for k, v in os.environ.items() if k != "SOFTRIDGE_COMPILATION_CACHE"}
     runs = [json.loads(subprocess.run([sys.executable, "-c", _SOLVE, str(tmp_path)], env=env, check=True,
                                       capture_output=True, text=True).stdout.splitlines()[-1]) for _ in range(2)]
-    kernels = {"residual", "hessian_values", "hessian_vector_product", "strain_margin"}  # JAX's names of the traces
+    kernels = NEWTON_KERNELS
     assert kernels <= set(runs[0]["traced"])
     assert not kernels & set(runs[1]["traced"]), runs[1]["traced"]
     # and the same numbers to the bit as this process, which has the cache off
@@ -156,40 +159,32 @@ def test_scenes_of_similar_meshes_share_the_compiled_beta_gradient(solve):
         assert value == pytest.approx(direct, rel=1e-12)
 
 
-def test_scenes_of_similar_meshes_share_the_compiled_newton_kernels():
-    """Two default scenes on different meshes (s = 3.16 and 10: 654 and 633 unknowns on the
-    base level) fall into the same size buckets on every level, so the second solve traces
-    none of the four Newton kernels the first one traced; and the padding changes no
-    number: the equilibrium found on the padded arrays is one of the unpadded residual."""
+def test_every_mesh_shares_the_compiled_newton_kernels():
+    """A coarse scene and a default one of another thickness (different meshes on every
+    level, 152 to 2 560 elements): the second solve traces none of the four Newton kernels
+    the first one traced (they see one block of elements at a time, softridge.blockwise),
+    and its equilibrium is one of the whole-mesh residual, jax.grad of 𝒰."""
     from jax._src import monitoring
 
     from softridge.assembly import discretize
     from softridge.energy import residual
-    from softridge.resolution import get_resolution, scene_mesh
     from softridge.ridge import solve_ridge
     from softridge.scene import as_scene
 
-    scenes = [as_scene(s, 120.0) for s in (3.1622776601683795, 10.0)]
-    meshes = [scene_mesh(sc, get_resolution("default")) for sc in scenes]
-    assert meshes[0].n_nodes != meshes[1].n_nodes
-    shapes = [[x.shape for x in discretize(m).bucketed.arrays] for m in meshes]
-    assert shapes[0] == shapes[1]
-    kernels = {"residual", "hessian_values", "hessian_vector_product", "strain_margin"}
     traced = []
 
     def on_duration(event, duration, **kw):
-        if event == "/jax/core/compile/jaxpr_trace_duration" and kw.get("fun_name") in kernels:
+        if event == "/jax/core/compile/jaxpr_trace_duration" and kw.get("fun_name") in NEWTON_KERNELS:
             traced.append(kw["fun_name"])
 
-    sols = [solve_ridge(scenes[0])]
+    first = solve_ridge(as_scene(1.0, 120.0), resolution="coarse")
     monitoring.register_event_duration_secs_listener(on_duration)
     try:
-        sols.append(solve_ridge(scenes[1]))
+        sol = solve_ridge(as_scene(100.0, 120.0), resolution="default")
     finally:
         monitoring.unregister_event_duration_listener(on_duration)
     assert traced == [], traced
-    # the equilibrium on the unpadded arrays: the residual there is at Newton's tolerance
-    sol = sols[1]
+    assert sol.level_dofs[0] not in first.level_dofs and sol.level_dofs[-1] != first.level_dofs[-1]
     disc = discretize(sol.mesh)
     z = disc.reduce(sol.displacement, sol.pressure)
     r = np.asarray(residual(z, disc.arrays, sol.material, sol.s, sol.scene.gamma_ratio, n_full=disc.n_full))

@@ -3,8 +3,9 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from softridge import blockwise
 from softridge.assembly import discretize
-from softridge.energy import hessian_values, hessian_vector_product, residual, total_energy
+from softridge.energy import residual, total_energy
 from softridge.materials import Gent, NeoHookean
 from softridge.mesh import graded_mesh
 
@@ -64,55 +65,80 @@ def test_derivatives_are_consistent():
         fd = (4 * fd[1] - fd[0]) / 3  # Richardson: removes the O(h²) term
         # measured: 3e-11 (isochoric), 2.7e-9 (paper, Gent paper 2.3e-9)
         assert abs(fd - float(g @ v)) < 1e-8 * abs(float(g @ v))
-        # assembled sparse Hessian against the Hessian-vector product
-        H = d.csr(np.asarray(hessian_values(z, d.arrays, mat, 3.0, n_full=d.n_full)))
-        hv = np.asarray(hessian_vector_product(z, v, *args, n_full=d.n_full))
+        # assembled sparse Hessian against the Hessian-vector product (both block by block)
+        H = d.csr(blockwise.hessian_values(d, mat, 3.0, np.asarray(z)))
+        hv = blockwise.hessian_vector_product(d, mat, 3.0, np.asarray(z), np.asarray(v))
         assert np.abs(H @ np.asarray(v) - hv).max() < 7e-15 * np.abs(hv).max()  # measured: ≤ 1.5e-15
         assert abs(H - H.T).max() < 5e-16 * abs(H).max()  # measured: 8.9e-17
 
 
-def test_bucketed_arrays_change_no_value():
-    """The Newton kernels on the arrays padded to size buckets (assembly.BucketedArrays)
-    give the residual, Hessian, Hessian-vector product and strain margin of the unpadded
-    arrays: padded elements, edges and slots add nothing."""
-    from softridge.energy import strain_margin
+def _smooth_state(d, seed):
+    rng = np.random.default_rng(seed)
+    X, Y = d.mesh.nodes.T
+    smooth = np.stack([0.05 * Y * np.sin(X), 0.1 * Y * np.exp(-X)], 1)  # moderate strain, I < I_m
+    return d.reduce(smooth, 1 + 0.1 * rng.standard_normal(d.mesh.n_vertices)), rng.standard_normal(d.n_dofs)
 
+
+def test_bucketed_arrays_change_no_value():
+    """The residual on the arrays padded to size buckets (assembly.BucketedArrays, what the
+    implicit gradient contracts) is the residual of the unpadded arrays."""
     d = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])))  # 68 elements, 10 surface edges: both padded
     b = d.bucketed
     assert b.size > d.n_dofs and b.arrays.elem_u.shape[0] > d.arrays.elem_u.shape[0]  # padding present
     assert b.arrays.edge_u.shape[0] > d.arrays.edge_u.shape[0]
-    rng = np.random.default_rng(3)
-    X, Y = d.mesh.nodes.T
-    smooth = np.stack([0.05 * Y * np.sin(X), 0.1 * Y * np.exp(-X)], 1)
-    z = d.reduce(smooth, 1 + 0.1 * rng.standard_normal(d.mesh.n_vertices))
-    v = rng.standard_normal(d.n_dofs)
-    n, nnz = d.n_dofs, d.csr_indices.size
+    z, _ = _smooth_state(d, 3)
     for mat in (NeoHookean(), Gent(I_m=5.0), NeoHookean(formulation="paper")):
         r = np.asarray(residual(z, d.arrays, mat, 3.0, 0.7, n_full=d.n_full))
-        rb = np.asarray(residual(b.pad(z), b.arrays, mat, 3.0, 0.7, n_full=b.n_full))[:n]
+        rb = np.asarray(residual(b.pad(z), b.arrays, mat, 3.0, 0.7, n_full=b.n_full))[: d.n_dofs]
         assert np.abs(rb - r).max() <= 1e-15 * np.abs(r).max()
-        h = np.asarray(hessian_values(z, d.arrays, mat, 3.0, n_full=d.n_full))
-        hb = np.asarray(hessian_values(b.pad(z), b.arrays, mat, 3.0, n_full=b.n_full))
-        assert hb.size > nnz and np.abs(hb[:nnz] - h).max() <= 1e-15 * np.abs(h).max()
-        hv = np.asarray(hessian_vector_product(z, v, d.arrays, mat, 3.0, 0.7, n_full=d.n_full))
-        hvb = np.asarray(hessian_vector_product(b.pad(z), b.pad(v), b.arrays, mat, 3.0, 0.7, n_full=b.n_full))[:n]
-        assert np.abs(hvb - hv).max() <= 1e-15 * np.abs(hv).max()
-        m = float(strain_margin(z, d.arrays, mat, n_full=d.n_full))
-        assert float(strain_margin(b.pad(z), b.arrays, mat, n_full=b.n_full)) == m
+
+
+def _full_vector(d, z):
+    full = np.zeros(d.n_full)
+    full[d.free] = z
+    return full
+
+
+@pytest.mark.parametrize("refinements", [0, 2], ids=["one-padded-block", "several-blocks"])
+def test_blockwise_kernels_are_the_derivatives_of_the_energy(refinements):
+    """Block by block (softridge.blockwise, what Newton runs) the residual is jax.grad of
+    the whole-mesh 𝒰, the Hessian values are its dense jax.hessian in the CSR pattern, the
+    Hessian-vector product is that Hessian times v, and the strain margin is the minimum
+    over the real elements' quadrature points: the padding of the last block adds nothing."""
+    from softridge.assembly import EDGE_BLOCK, ELEMENT_BLOCK
+    from softridge.energy import quadrature_strain_margins
+    from softridge.mesh import refine
+
+    mesh = graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0]))
+    for _ in range(refinements):
+        mesh = refine(mesh)
+    d = discretize(mesh)
+    blocks = d.blocks
+    assert blocks.n_blocks * ELEMENT_BLOCK > blocks.n_elements and blocks.n_blocks * EDGE_BLOCK > blocks.n_edges
+    assert (blocks.n_blocks > 1) == (refinements > 0)  # 68 elements: one block; 1088: five
+    z, v = _smooth_state(d, 4)
+    for mat in (NeoHookean(), Gent(I_m=5.0), NeoHookean(formulation="paper")):
+        r = np.asarray(residual(z, d.arrays, mat, 3.0, 0.7, n_full=d.n_full))
+        rb = blockwise.residual(d, mat, 3.0, 0.7, z)
+        assert np.abs(rb - r).max() <= 5e-15 * np.abs(r).max()  # measured: ≤ 1.3e-15
+        H = d.csr(blockwise.hessian_values(d, mat, 3.0, z))
+        hv = blockwise.hessian_vector_product(d, mat, 3.0, z, v)
+        if refinements == 0:  # the dense Hessian of 327 unknowns
+            dense = np.asarray(jax.hessian(total_energy)(jnp.asarray(z), d.arrays, mat, 3.0, 0.7, d.n_full))
+            assert np.abs(H.toarray() - dense).max() <= 1e-15 * np.abs(dense).max()  # measured: 1.4e-16
+        assert np.abs(H @ v - hv).max() <= 3e-15 * np.abs(hv).max()  # measured: ≤ 5.4e-16
+        ue = jnp.asarray(_full_vector(d, z)[np.asarray(d.arrays.elem_u)])
+        expected = float(jnp.min(quadrature_strain_margins(ue, d.arrays.grad_N, mat)))
+        assert blockwise.strain_margin(d, mat, z) == expected
 
 
 def test_padded_elements_do_not_set_the_strain_margin():
     """A state whose every real element is compressed (det F < 1) keeps that margin with
-    padding: the padded elements sit at F = I (margin 1) and must not count."""
-    from softridge.energy import strain_margin
-
-    d = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])))
-    b = d.bucketed
+    padding: the padded elements of the last block sit at F = I (margin 1) and must not count."""
+    d = discretize(graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0])))  # 68 elements in a block of 256
     X, Y = d.mesh.nodes.T
     z = d.reduce(np.stack([0.0 * X, -0.2 * Y], 1), np.zeros(d.mesh.n_vertices))  # a squeeze: det F ≤ 0.8
-    m = float(strain_margin(z, d.arrays, NeoHookean(), n_full=d.n_full))
-    assert m < 0.81
-    assert float(strain_margin(b.pad(z), b.arrays, NeoHookean(), n_full=b.n_full)) == m
+    assert blockwise.strain_margin(d, NeoHookean(), z) < 0.81
 
 
 def test_library_import_leaves_x64_alone():

@@ -62,10 +62,16 @@ def _pyplot():
     return plt
 
 
-def _axes(ax, size):
-    """(figure or None, axes): a new figure when no axes were given."""
+def _axes(ax, size, path=None):
+    """(figure or None, axes): a new figure when no axes were given — outside pyplot when
+    it is only to be saved (``path``), so that the command line never imports pyplot."""
     if ax is not None:
         return None, ax
+    if path is not None:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=size, layout="constrained")
+        return fig, fig.add_subplot()
     return _pyplot().subplots(figsize=size, constrained_layout=True)
 
 
@@ -92,7 +98,8 @@ def save_figure(fig, path, pdf: bool = False) -> list:
     paths = [path] + ([path.with_suffix(".pdf")] if pdf else [])
     for p in paths:
         fig.savefig(p, dpi=200 if p.suffix == ".png" else None)
-    _pyplot().close(fig)
+    if fig.canvas.manager is not None:  # a pyplot figure (one made for a path has no manager)
+        _pyplot().close(fig)
     return paths
 
 
@@ -310,7 +317,7 @@ def plot_profile(solution, path=None, ax=None, mirror: bool = True):
     """
     prof = solution.surface_profile()
     x, y = prof["x"], prof["y"] - 1.0
-    fig, ax = _axes(ax, (5.0, 3.2))
+    fig, ax = _axes(ax, (5.0, 3.2), path)
     reach = min(x[-1], 3.0 + 6.0 * solution.ridge_height)
     keep = x <= reach
     label = rf"$\gamma_s/GH={solution.s:g}$, $\theta_S={solution.theta_s:g}^\circ$"
@@ -343,7 +350,7 @@ def plot_fit(result, path=None, ax=None, compare=None):
     Axes
     """
 
-    fig, ax = _axes(ax, (5.0, 3.6))
+    fig, ax = _axes(ax, (5.0, 3.6), path)
     order = np.argsort(result.s)
     ax.errorbar(result.s, result.beta_data, yerr=result.beta_err, fmt="o", ms=4, color="k", label="data")
     e = result.estimates
@@ -455,7 +462,7 @@ def plot_mesh(solution, ax=None, window: float = 1.5, reference: bool = True, pa
     -------
     >>> ax = plot_mesh(sol, window=1.0)                               # doctest: +SKIP
     """
-    fig, ax = _axes(ax, (5.0, 2.9))
+    fig, ax = _axes(ax, (5.0, 2.9), path)
     if reference:
         pts, tri, _ = _mirrored_triangles(solution.mesh, solution.displacement, window, deformed=False)
         ax.triplot(pts[:, 0], pts[:, 1], tri, color="0.75", lw=0.3)
@@ -508,7 +515,7 @@ def plot_field(solution, field: str, ax=None, n: float = 0.25, window: float = 1
 
     if field not in FIELDS:
         raise ValueError(f"field must be one of {FIELDS}, got {field!r}")
-    fig, ax = _axes(ax, (5.2, 2.9))
+    fig, ax = _axes(ax, (5.2, 2.9), path)
     if field in ("det_F", "pressure"):
         from .export import element_det_F, nodal_pressure
 

@@ -6,6 +6,7 @@ import ast
 import dataclasses
 import importlib
 import inspect
+import os
 import pathlib
 import pkgutil
 
@@ -138,6 +139,24 @@ def test_help_and_linear_theory_do_not_load_the_fem_or_plotting(argv):
             "print(code, heavy)")
     out = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "0 []", out
+
+
+def test_the_command_line_saves_its_figure_without_pyplot(tmp_path):
+    """`softridge ridge --out` draws its PNG on a figure outside pyplot (pyplot's import is
+    most of the plotting cost of a command-line call); the file is a PNG."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "ridge"
+    code = ("import sys, contextlib, io\nfrom softridge.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n    code = main(sys.argv[1:])\n"
+            "print(code, 'matplotlib.pyplot' in sys.modules, 'matplotlib.figure' in sys.modules)")
+    argv = ["ridge", "--s", "1", "--theta", "120", "--resolution", "coarse", "--out", str(out)]
+    env = dict(os.environ, SOFTRIDGE_COMPILATION_CACHE="off")
+    printed = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, check=True,
+                             env=env).stdout
+    assert printed.split() == ["0", "False", "True"], printed
+    assert out.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_every_public_name_resolves():

@@ -80,7 +80,7 @@ def newton_problem(disc: Discretization, material, s: float, load: float) -> New
         return hessian_matrix(disc, material, s, z)
 
     def hvp(z, v):
-        return hessian_vector_product_at(disc, material, s, load, z, v)
+        return blockwise.hessian_vector_product(disc, material, s, z, v)
 
     def admissible(z):
         return (not checks_strain) or blockwise.strain_margin(disc, material, z) > 0.0
@@ -122,32 +122,6 @@ def hessian_matrix(disc: Discretization, material, s: float, z: np.ndarray):
     >>> H = hessian_matrix(disc, NeoHookean(), 1.0, z)      # doctest: +SKIP
     """
     return disc.csr(blockwise.hessian_values(disc, material, s, z))
-
-
-def hessian_vector_product_at(disc: Discretization, material, s: float, load: float, z: np.ndarray,
-                              v: np.ndarray) -> np.ndarray:
-    """(∂²𝒰/∂z²) v at z, exact (one jvp of the residual), block by block (`blockwise`).
-
-    Parameters
-    ----------
-    disc : Discretization
-    material : Material
-    s : float
-        γ_s/(GH).
-    load : float
-        γ/γ_s.
-    z, v : ndarray (n_dofs,)
-        The state and the direction.
-
-    Returns
-    -------
-    ndarray (n_dofs,)
-
-    Example
-    -------
-    >>> hv = hessian_vector_product_at(disc, NeoHookean(), 1.0, 1.0, z, v)      # doctest: +SKIP
-    """
-    return blockwise.hessian_vector_product(disc, material, s, z, v)
 
 
 def _tangent_rhs(disc: Discretization, s: float) -> np.ndarray:

@@ -15,11 +15,12 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from . import blockwise
 from .dissipation import LineSampling, beta_from_displacement, padded_lines, state_displacement
 from .energy import residual
 from .implicit import implicit_gradient
 from .kernel import as_kernel
-from .ridge import factorization, hessian_vector_product_at, workspace
+from .ridge import factorization, workspace
 from .scene import surface_energy_ratio
 from .solution import RidgeSolution
 from .solver_cache import resolve_cache
@@ -66,7 +67,7 @@ def adjoint_parts(solution: RidgeSolution, cache):
     sc = solution.scene
 
     def hvp(v):  # the Newton kernel itself (block by block, shared with the solve)
-        return hessian_vector_product_at(disc, sc.material, sc.s, sc.gamma_ratio, z, v)
+        return blockwise.hessian_vector_product(disc, sc.material, sc.s, z, v)
 
     return disc, z, factor, hvp
 

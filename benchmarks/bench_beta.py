@@ -19,8 +19,9 @@ ratio new/old is formed per pair of runs, then its median taken):
   solution and its coarser level on the same lines, β on the half sampling), for one n and
   four n: old (exact, one call per n), new (expsum, one call per n: what beta.py does
   today) and new with all n in one call (what beta.py can do: PowerLaw(jnp.asarray(ns)));
-* ``compile_s``: the XLA compilation of the two β functions of `beta_with_estimate`, per
-  method, in a fresh process each (the in-process cache would hide it);
+* ``compile_s``: the XLA compilations of a first `beta_with_estimate` (the kernels of F on
+  the lines, per mesh, and of β from F), per method, in a fresh process each (the
+  in-process cache would hide it);
 * ``beta_from_solution``: `softridge.beta(…, solution=sol)` itself (as the library is);
 * ``sampling_scan``: β and its warm time (new method) per lines per octave × points, and
   its difference from the densest sampling; ``cli_cold_s``: `softridge beta` in a fresh
@@ -176,31 +177,27 @@ def beta_with_estimate(sol, ns, method: str, one_call: bool, inputs):
 
 
 _COMPILE_SNIPPET = """
-import json, sys, time
-import jax.numpy as jnp
+import json, sys
+from jax._src import monitoring
 import softridge
-from softridge import dissipation as d
-from softridge.kernel import PowerLaw
 sys.path.insert(0, {here!r})
-from bench_beta import _estimate_inputs
+from bench_beta import _estimate_inputs, beta_with_estimate
 softridge.enable_x64()
 sol = softridge.RidgeSolution.load({path!r})
-fields, samplings, ls_coarse = _estimate_inputs(sol)
-k = PowerLaw(jnp.asarray({ns!r}) if {many!r} else {ns!r}[0], {method!r})
-t = 0.0
-for fn, args, span in ((d._beta_parts_on_meshes, (fields, samplings), d._span(samplings[0])),
-                       (d._beta_parts_of_fields, (jnp.asarray(sol.displacement)[None], ls_coarse), d._span(ls_coarse))):
-    lowered = fn.lower(*args, sol.s, sol.scene.gamma_ratio, k, span=span)
-    t0 = time.perf_counter()
-    lowered.compile()
-    t += time.perf_counter() - t0
-print(json.dumps(t))
+inputs = _estimate_inputs(sol)
+seconds = []
+def on_duration(event, duration, **kw):
+    if event == "/jax/core/compile/backend_compile_duration":
+        seconds.append(duration)
+monitoring.register_event_duration_secs_listener(on_duration)
+beta_with_estimate(sol, {ns!r}, {method!r}, {many!r}, inputs)
+print(json.dumps(sum(seconds)))
 """
 
 
 def compile_times(sol, ns=FOUR_N) -> dict:
-    """Seconds of XLA compilation of the two β functions of `beta_with_estimate`, each
-    method and n count in a fresh process (no in-memory or persistent cache)."""
+    """Seconds of XLA compilation of a first `beta_with_estimate`, each method and n count
+    in a fresh process (no in-memory or persistent cache)."""
     import os
     import tempfile
 
@@ -211,7 +208,8 @@ def compile_times(sol, ns=FOUR_N) -> dict:
         env["JAX_ENABLE_COMPILATION_CACHE"] = "false"
         for method in ("exact", "expsum"):
             for many in (False, True):
-                code = _COMPILE_SNIPPET.format(here=str(HERE), path=path, ns=tuple(ns), many=many, method=method)
+                code = _COMPILE_SNIPPET.format(here=str(HERE), path=path, ns=tuple(ns) if many else tuple(ns[:1]),
+                                               many=many, method=method)
                 proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                                       env=env)
                 label = f"{method}, {len(ns)} n one call" if many else f"{method}, 1 n"

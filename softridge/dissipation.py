@@ -242,6 +242,36 @@ class LineSampling:
     first_depth: float
     tip_lines: np.ndarray  # (TIP_STARTS,) index of the first line of each Y rule
 
+    @property
+    def lines(self) -> "SampleLines":
+        """The lines without the mesh: what β does with F at the samples depends on these alone."""
+        return SampleLines(self.depths, self.y_weights, self.X, self.tip_lines, _span(self))
+
+
+@functools.partial(jax.tree_util.register_dataclass, data_fields=["depths", "y_weights", "X", "tip_lines"],
+                   meta_fields=["span"])
+@dataclasses.dataclass(frozen=True, eq=False)
+class SampleLines:
+    """The sample lines of a `LineSampling` without its mesh (`LineSampling.lines`).
+
+    The β kernel (`beta_parts_of_line_F`) takes F at the samples and these: its compiled
+    code then depends on the lines' shapes alone, shared by every mesh.
+
+    Parameters
+    ----------
+    depths, y_weights, X, tip_lines
+        As in `LineSampling`.
+    span : float
+        The static span of the exponential sum that covers the mirrored lines
+        (`kernel.span_for`; `kernel.SPAN` when they were traced).
+    """
+
+    depths: np.ndarray
+    y_weights: np.ndarray
+    X: np.ndarray
+    tip_lines: np.ndarray
+    span: float
+
 
 @functools.partial(jax.tree_util.register_dataclass, data_fields=["source", "target", "weights", "shear"],
                    meta_fields=["n_nodes"])
@@ -274,7 +304,7 @@ class Recovery:
     n_nodes : int
         Rows of the u it takes (static): the mesh's nodes padded to their size bucket
         (`compilation.bucket`; K too, with entries of zero weight), so that meshes of
-        similar size share the compiled β kernels.
+        similar size share the compiled map from u to F on the lines.
     shear : ndarray (n_nodes,)
         Factor of the off-diagonal of F at each node: 0 on the symmetry line X = 0, else 1.
     """
@@ -390,12 +420,12 @@ def _build_recovery(mesh) -> Recovery:
 @functools.partial(jax.tree_util.register_dataclass, data_fields=["gather"], meta_fields=["size"])
 @dataclasses.dataclass(frozen=True, eq=False)
 class StateDisplacement:
-    """Nodal u from the reduced state z, at the padded sizes of the β kernels.
+    """Nodal u from the reduced state z, at the padded sizes of `Recovery`.
 
     For derivatives of β in the state (implicit differentiation): u is a gather of z
     with zeros appended (`pad`), so pressures, fixed components and padding rows read 0;
     z and u have the sizes of the mesh's node bucket, so that meshes of similar size
-    share the compiled kernel. Built by `state_displacement`.
+    share the compiled map from z to F on the lines. Built by `state_displacement`.
 
     Parameters
     ----------
@@ -639,6 +669,39 @@ def resample(ls: LineSampling, mesh, cache=None) -> LineSampling:
     return dataclasses.replace(ls, nodes=nodes, values=values, recovery=recovery(mesh, cache))
 
 
+def line_deformation_gradient(u, ls: LineSampling):
+    """The recovered deformation gradient F at every sample point of ``ls``.
+
+    The patch-recovered nodal F (`Recovery`) interpolated inside the element holding
+    each point: an affine map of the nodal displacements, differentiable in u. Its
+    shapes follow the mesh; what β does with F (`beta_parts_of_line_F`) follows the
+    lines only.
+
+    Parameters
+    ----------
+    u : array (n_nodes, 2)
+        Nodal displacements, units of H (or up to ``ls.recovery.n_nodes`` rows).
+    ls : LineSampling
+
+    Returns
+    -------
+    jax.Array (L·P, 2, 2)
+        F at the samples, line by line.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from softridge.mesh import graded_mesh
+    >>> mesh = graded_mesh(0.01, 2.0, 2, np.array([0.5, 1.0]))
+    >>> ls = line_sampling(mesh, "coarse")
+    >>> F = line_deformation_gradient(np.zeros((mesh.n_nodes, 2)), ls)
+    >>> F.shape == (ls.X.size, 2, 2), bool(np.allclose(F, np.eye(2)))
+    (True, True)
+    """
+    u = jnp.asarray(u)
+    return jnp.einsum("pa,paij->pij", ls.values, ls.recovery.nodal_F(u)[ls.nodes])
+
+
 def metric_on_lines(u, ls: LineSampling):
     """The metric C = FᵀF and its inverse C⁻¹ on the full lines X ∈ [−W, W].
 
@@ -665,13 +728,16 @@ def metric_on_lines(u, ls: LineSampling):
     >>> X.shape, bool(np.allclose(C, np.eye(2)))
     ((11, 201), True)
     """
-    u = jnp.asarray(u)
-    F = jnp.einsum("pa,paij->pij", ls.values, ls.recovery.nodal_F(u)[ls.nodes])
-    C = jnp.einsum("pki,pkj->pij", F, F).reshape(ls.X.shape + (2, 2))
+    return _metric_of_F(line_deformation_gradient(u, ls), ls.X)
+
+
+def _metric_of_F(F, X):
+    """(X, C, C⁻¹) on the mirrored lines from F (L·P, 2, 2) at the samples X (L, P)."""
+    C = jnp.einsum("pki,pkj->pij", F, F).reshape(jnp.shape(X) + (2, 2))
     det = C[..., 0, 0] * C[..., 1, 1] - C[..., 0, 1] ** 2
     Cinv = jnp.stack([jnp.stack([C[..., 1, 1], -C[..., 0, 1]], -1), jnp.stack([-C[..., 0, 1], C[..., 0, 0]], -1)], -2)
     Cinv = Cinv / det[..., None, None]
-    return (_mirror_x(jnp.asarray(ls.X)), _mirror_metric(C), _mirror_metric(Cinv))
+    return (_mirror_x(jnp.asarray(X)), _mirror_metric(C), _mirror_metric(Cinv))
 
 
 def _mirror_x(X):
@@ -809,9 +875,7 @@ def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel):
 
     Each field comes with the LineSampling of the same lines on its mesh (`resample`):
     what does not depend on the field (the exponential nodes, or the pair weights of
-    ``method="exact"``) is formed once. Jitted (once per size bucket of the meshes and
-    of the line count, `padded_displacement` and `padded_lines`, and per
-    `kernel.span_for` decade of the lines).
+    ``method="exact"``) is formed once.
 
     Parameters
     ----------
@@ -829,30 +893,19 @@ def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel):
     tuple
         The four outputs of `beta_parts`, each with a leading axis over the fields.
     """
-    fields = tuple(padded_displacement(u, ls) for u, ls in zip(fields, samplings, strict=True))
     n_lines = np.shape(samplings[0].depths)[0]
-    parts = _beta_parts_on_meshes(fields, tuple(padded_lines(ls) for ls in samplings), s, gamma_ratio, kernel,
-                                  span=_span(samplings[0]))
+    padded = [padded_lines(ls) for ls in samplings]
+    F = jnp.concatenate([_line_F_of_fields(padded_displacement(jnp.asarray(u)[None], ls), lp)
+                         for u, ls, lp in zip(fields, samplings, padded, strict=True)])
+    parts = beta_parts_of_line_F(F, padded[0].lines, s, gamma_ratio, kernel)
     return parts[:3] + (parts[3][:, :n_lines],)
-
-
-@functools.partial(jax.jit, static_argnames=("span",))
-def _beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel, span):
-    metrics = [metric_on_lines(u, ls) for u, ls in zip(fields, samplings, strict=True)]
-    C = jnp.stack([m[1] for m in metrics])
-    Cinv = jnp.stack([m[2] for m in metrics])
-    first = samplings[0]
-    return _beta_from_metric(metrics[0][0], C, Cinv, jnp.asarray(first.depths), jnp.asarray(first.y_weights),
-                             jnp.asarray(first.tip_lines), s, gamma_ratio, as_kernel(kernel), span)
 
 
 def beta_parts_of_fields(us, ls: LineSampling, s, gamma_ratio, kernel):
     """`beta_parts` of k displacement fields on the same mesh and sampling.
 
     What does not depend on the field is shared (a solution and its coarser-level field
-    for the mesh error cost little more than one); jitted once per size bucket of the
-    mesh and of the line count (`padded_displacement`, `padded_lines`), k and
-    `kernel.span_for` decade of the lines.
+    for the mesh error cost little more than one).
 
     Parameters
     ----------
@@ -869,16 +922,55 @@ def beta_parts_of_fields(us, ls: LineSampling, s, gamma_ratio, kernel):
         trailing one over n for an array n).
     """
     n_lines = np.shape(ls.depths)[0]
-    parts = _beta_parts_of_fields(padded_displacement(us, ls), padded_lines(ls), s, gamma_ratio, kernel,
-                                  span=_span(ls))
+    padded = padded_lines(ls)
+    parts = beta_parts_of_line_F(_line_F_of_fields(padded_displacement(us, ls), padded), padded.lines, s,
+                                 gamma_ratio, kernel)
     return parts[:3] + (parts[3][:, :n_lines],)
 
 
-@functools.partial(jax.jit, static_argnames=("span",))
-def _beta_parts_of_fields(us, ls, s, gamma_ratio, kernel, span):
-    X, C, Cinv = jax.vmap(metric_on_lines, in_axes=(0, None))(us, ls)
-    return _beta_from_metric(X[0], C, Cinv, jnp.asarray(ls.depths), jnp.asarray(ls.y_weights),
-                             jnp.asarray(ls.tip_lines), s, gamma_ratio, as_kernel(kernel), span)
+@jax.jit
+def _line_F_of_fields(us, ls):
+    """F at the samples of k fields (k, L·P, 2, 2): compiled per node and line-count bucket, a few gathers."""
+    return jax.vmap(line_deformation_gradient, in_axes=(0, None))(us, ls)
+
+
+def beta_parts_of_line_F(F, lines: SampleLines, s, gamma_ratio, kernel):
+    """`beta_parts` of k fields given by their deformation gradient at the samples.
+
+    The convolution, the Y rule and the tip extrapolation see only F and the lines, so
+    their compiled code is shared by all meshes: it is jitted once per size bucket of
+    the line count (`padded_lines`), points per line, k, the shape of n and
+    `kernel.span_for` decade of the lines. Differentiable in F, s, γ/γ_s and the
+    kernel's parameters.
+
+    Parameters
+    ----------
+    F : array (k, L·P, 2, 2)
+        `line_deformation_gradient` of each field on the lines.
+    lines : SampleLines
+        ``LineSampling.lines`` of the sampling F was taken on.
+    s, gamma_ratio, kernel
+        As for `beta_from_displacement`.
+
+    Returns
+    -------
+    tuple
+        The four outputs of `beta_parts`, each with a leading axis of length k.
+
+    Example
+    -------
+    >>> ls = padded_lines(line_sampling(sol, "default"))                         # doctest: +SKIP
+    >>> F = line_deformation_gradient(sol.displacement, ls)[None]              # doctest: +SKIP
+    >>> beta = beta_parts_of_line_F(F, ls.lines, sol.s, sol.scene.gamma_ratio, 0.25)[0]  # doctest: +SKIP
+    """
+    return _beta_parts_of_F(F, lines, s, gamma_ratio, kernel)
+
+
+@jax.jit
+def _beta_parts_of_F(F, lines, s, gamma_ratio, kernel):
+    X, C, Cinv = jax.vmap(_metric_of_F, in_axes=(0, None))(F, lines.X)
+    return _beta_from_metric(X[0], C, Cinv, jnp.asarray(lines.depths), jnp.asarray(lines.y_weights),
+                             jnp.asarray(lines.tip_lines), s, gamma_ratio, as_kernel(kernel), lines.span)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -16,7 +16,13 @@ import jax.numpy as jnp
 import numpy as np
 
 from . import blockwise
-from .dissipation import LineSampling, beta_from_displacement, padded_lines, state_displacement
+from .dissipation import (
+    LineSampling,
+    beta_parts_of_line_F,
+    line_deformation_gradient,
+    padded_lines,
+    state_displacement,
+)
 from .energy import residual
 from .implicit import implicit_gradient
 from .kernel import as_kernel
@@ -127,11 +133,24 @@ def ridge_height_gradient(solution: RidgeSolution, cache=None) -> dict:
 
 
 @jax.jit
-def _beta_value_and_grad(z, displacement, ls, s, theta_s, kernel):
-    def beta_of(zr, s, theta_s, kernel):
-        return beta_from_displacement(displacement(zr), ls, s, surface_energy_ratio(theta_s), kernel)
+def _state_line_F(z, displacement, ls):
+    """F at the samples of ls from the padded state z (per mesh bucket: a few gathers)."""
+    return line_deformation_gradient(displacement(z), ls)
 
-    return jax.value_and_grad(beta_of, argnums=(0, 1, 2, 3))(z, s, theta_s, kernel)
+
+@jax.jit
+def _state_cotangent(z, displacement, ls, F_cotangent):
+    """dβ/dz from dβ/dF: the transpose of the (affine) map z → F at the samples."""
+    return jax.vjp(lambda zr: _state_line_F(zr, displacement, ls), z)[1](F_cotangent)[0]
+
+
+@jax.jit
+def _beta_value_and_grad(F, lines, s, theta_s, kernel):
+    """β and its derivatives in (F, s, θ_S, kernel): compiled per line shape, not per mesh."""
+    def beta_of(F, s, theta_s, kernel):
+        return beta_parts_of_line_F(F[None], lines, s, surface_energy_ratio(theta_s), kernel)[0][0]
+
+    return jax.value_and_grad(beta_of, argnums=(0, 1, 2, 3))(F, s, theta_s, kernel)
 
 
 def beta_value_and_gradient(solution: RidgeSolution, ls: LineSampling, n, cache=None) -> tuple[float, dict]:
@@ -158,10 +177,11 @@ def beta_value_and_gradient(solution: RidgeSolution, ls: LineSampling, n, cache=
     sc = solution.scene
     kernel = as_kernel(n)
     displacement = state_displacement(disc.free, disc.mesh.n_nodes, ls)
-    value, grads = _beta_value_and_grad(displacement.pad(z), displacement, padded_lines(ls), np.float64(sc.s),
-                                        np.float64(sc.theta_s), kernel)
-    dz, ds, dtheta, dkernel = grads
-    dz = np.asarray(dz)[: z.size]
+    padded = padded_lines(ls)
+    zp = displacement.pad(z)
+    value, (dF, ds, dtheta, dkernel) = _beta_value_and_grad(_state_line_F(zp, displacement, padded), padded.lines,
+                                                            np.float64(sc.s), np.float64(sc.theta_s), kernel)
+    dz = np.asarray(_state_cotangent(zp, displacement, padded, dF))[: z.size]
     explicit = {"s": ds, "theta_s": dtheta,
                 "material": jax.tree_util.tree_map(jnp.zeros_like, scene_parameters(solution)["material"])}
     grad, _ = ridge_implicit_gradient(solution, disc, z, factor, hvp, dz, explicit)

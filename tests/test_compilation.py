@@ -130,18 +130,20 @@ def test_bucket_pads_at_most_a_quarter():
     assert compilation.bucket(0) == 0
 
 
-def test_scenes_of_similar_meshes_share_the_compiled_beta_gradient(solve):
-    """Two coarse scenes on different meshes (1 325 and 1 257 nodes, 23 and 19 lines) in one
-    size bucket: the β gradient is traced once. (The pinned β of tests/test_regression.py
-    predate the padding: it changed no number beyond their tolerances.)"""
+def test_scenes_on_any_mesh_share_the_compiled_beta_gradient(solve):
+    """The coarse and the default mesh of (1, 120°) (1 325 and 4 817 nodes: two node buckets)
+    on the same 23 lines, then a thicker coarse scene on 19 lines (one line-count bucket with
+    23): the β gradient is traced once — it sees F on the lines, not the mesh."""
     from jax._src import monitoring
 
+    from softridge.compilation import bucket
     from softridge.dissipation import beta_from_displacement, line_sampling
     from softridge.sensitivity import beta_value_and_gradient
 
-    sols = [solve(s, 120.0, "coarse") for s in (1.0, 3.1622776601683795)]
+    sols = [solve(1.0, 120.0, "coarse"), solve(1.0, 120.0, "default"), solve(3.1622776601683795, 120.0, "coarse")]
     samplings = [line_sampling(sol, "coarse") for sol in sols]
-    assert sols[0].mesh.n_nodes != sols[1].mesh.n_nodes and samplings[0].X.shape != samplings[1].X.shape
+    assert bucket(sols[0].mesh.n_nodes, per_octave=2) != bucket(sols[1].mesh.n_nodes, per_octave=2)
+    assert samplings[0].X.shape == samplings[1].X.shape != samplings[2].X.shape
     traced = []
 
     def on_duration(event, duration, **kw):

@@ -4,7 +4,8 @@ The one loop for every path softridge follows: the load γ/γ_s from rest (with 
 second-order predictor: the load enters 𝒰 linearly through the point force
 −(s t/2) u_Y(tip), so dz/dt = H⁻¹ (s/2) e_tip, one back-substitution with the
 factorisation Newton has, and d²z/dt² one more), and the homotopy from one scene's
-parameters to another's on a fixed mesh (no predictor).
+parameters to another's on a fixed mesh (a first-order predictor: dz/dt = −H⁻¹ ∂r/∂t,
+with ∂r/∂t at the current state from the caller).
 """
 
 from __future__ import annotations
@@ -107,8 +108,11 @@ def continuation(
     ----------
     make_problem : callable
         t ↦ NewtonProblem at path parameter t.
-    tangent_rhs : ndarray or None
-        −∂r/∂t for the tangent predictor (None: start each step from the last state).
+    tangent_rhs : ndarray, callable or None
+        −∂r/∂t for the tangent predictor: an array where r is linear in t (the load; the
+        predictor then adds the path's curvature), a callable (t, z) ↦ −∂r/∂t at the
+        equilibrium z of t otherwise (first order), None to start each step from the
+        last state.
     z_start : ndarray
         The equilibrium at ``start_load``.
     target : float
@@ -171,7 +175,12 @@ def continuation(
             if factor is None:  # the first tangent needs the Hessian at the start
                 factor = Factorization(problem.hessian(z), newton_options.backend)
                 stats.factorizations += 1
-            z_pred = _predictor(problem, z, factor, trial_load - load, _tangent(problem, z, factor, tangent_rhs))
+            if callable(tangent_rhs):  # r nonlinear in t: the tangent at (load, z), no curvature term
+                here = make_problem(load)
+                z_pred = _predictor(problem, z, factor, trial_load - load,
+                                    _tangent(here, z, factor, tangent_rhs(load, z)), curvature=False)
+            else:
+                z_pred = _predictor(problem, z, factor, trial_load - load, _tangent(problem, z, factor, tangent_rhs))
         z_new, st, f_new = newton(problem, z_pred, step_options, factor)
         stats.merge(st)
         if st.converged:
@@ -246,19 +255,20 @@ def _curvature(problem, z: np.ndarray, factor, tangent: np.ndarray, step: float)
     return _tangent(problem, z, factor, rhs)
 
 
-def _predictor(problem, z: np.ndarray, factor, step: float, tangent: np.ndarray) -> np.ndarray:
+def _predictor(problem, z: np.ndarray, factor, step: float, tangent: np.ndarray, curvature: bool = True) -> np.ndarray:
     """The start of Newton at the new load: the second-order Taylor step
     z + step·z' + ½ step²·z'', or z + c·step·z' for the fraction c in PREDICTOR_FRACTIONS,
     whichever has the smallest residual. On strongly deformed thin layers the tangent
     alone misses the path by enough that Newton needs damped steps; with the curvature
     term the miss is O(step³) instead of O(step²). Any extrapolation can still
     overshoot into states with far larger residuals than the previous equilibrium, so
-    each is checked before it is used."""
+    each is checked before it is used. ``curvature=False`` where r is not linear in the
+    path parameter (the second derivative below assumes it is)."""
     dz = step * tangent
     candidates = [z + c * dz for c in PREDICTOR_FRACTIONS]
-    curvature = _curvature(problem, z, factor, tangent, step)
-    if curvature is not None:
-        candidates.insert(0, z + dz + 0.5 * step**2 * curvature)
+    second = _curvature(problem, z, factor, tangent, step) if curvature else None
+    if second is not None:
+        candidates.insert(0, z + dz + 0.5 * step**2 * second)
     best, best_norm = z, np.inf
     for trial in candidates:
         if not problem.admissible(trial):

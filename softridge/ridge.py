@@ -34,6 +34,7 @@ from .solution import RidgeSolution, tip_angle
 from .solver_cache import resolve_cache
 
 THIN_LAYER_S = 1e3  # above it a stalled continuation is told about the base-mesh limit
+HOMOTOPY_DIFFERENCE = 1e-6  # step in t of ∂r/∂t, the warm re-solve's predictor (r is smooth in the parameters)
 
 
 def _require_x64() -> None:
@@ -583,10 +584,13 @@ def resolve_ridge(
         m = jax.tree_util.tree_map(mix, old.material, params.material)
         return newton_problem(disc, m, mix(old.s, params.s), mix(old.gamma_ratio, params.gamma_ratio))
 
+    def rate(t, z):  # −∂r/∂t at (t, z): a one-sided difference towards the new parameters
+        return -(problem(t + HOMOTOPY_DIFFERENCE).residual(z) - problem(t).residual(z)) / HOMOTOPY_DIFFERENCE
+
     options = ContinuationOptions(initial_step=1.0, growth=1.0, min_step=2.0**-max_halvings,
                                   step_iterations=newton_options.max_iterations)
     try:
-        z, factor, stats, _ = continuation(problem, None, z, 1.0, newton_options, options, factor=factor,
+        z, factor, stats, _ = continuation(problem, rate, z, 1.0, newton_options, options, factor=factor,
                                            what=f"warm re-solve from {old.to_dict()} to {params.to_dict()}")
     except SolverError as err:
         d = err.diagnostics

@@ -4,13 +4,40 @@ import jax
 import pytest
 
 # The command-line tests run `softridge.cli.main` in this process, and the CLI switches on JAX's
-# persistent compilation cache: it would then stay on for every later test (each compilation
-# written to disk; in a clean-checkout run JAX crashed serialising one). Tests run without it;
-# tests/test_notebooks.py gives its kernels a cache of their own for the session.
+# persistent compilation cache in the user's directory: softridge's switch is off in the tests,
+# which use a cache of their own for the session instead (`pytest_configure` below).
 os.environ["SOFTRIDGE_COMPILATION_CACHE"] = "off"
 
 # Tests compute in float64, set here explicitly (the library never flips it on import).
 jax.config.update("jax_enable_x64", True)
+
+# One JAX persistent compilation cache for the whole session, shared by both pytest-xdist
+# workers, the notebook kernels and the sweep worker processes the tests start: since the
+# Newton and β kernels compile once per law and line shape whatever the mesh, most of what
+# one process compiles another needs, and a module after `_release_compiled_code` (below)
+# loads instead of compiling again. The controller makes the directory (workers inherit
+# the variable) and removes it at the end. softridge's own switch stays off (above).
+SESSION_CACHE_ENV = "SOFTRIDGE_TEST_JAX_CACHE"
+
+
+def pytest_configure(config):
+    import tempfile
+
+    if not hasattr(config, "workerinput") and SESSION_CACHE_ENV not in os.environ:
+        os.environ[SESSION_CACHE_ENV] = tempfile.mkdtemp(prefix="softridge-test-jax-")
+        config._softridge_session_cache = os.environ[SESSION_CACHE_ENV]
+    jax.config.update("jax_compilation_cache_dir", os.environ[SESSION_CACHE_ENV])
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
+    jax.config.update("jax_persistent_cache_min_entry_size_bytes", -1)
+
+
+def pytest_unconfigure(config):
+    import shutil
+
+    directory = getattr(config, "_softridge_session_cache", None)
+    if directory is not None:
+        shutil.rmtree(directory, ignore_errors=True)
+        os.environ.pop(SESSION_CACHE_ENV, None)
 
 
 # With pytest-xdist (`make test` runs two workers), a module's tests stay on one worker (its
@@ -64,21 +91,16 @@ def solve():
     return _solve
 
 
-@pytest.fixture(scope="session")
-def _session_compilation_cache(tmp_path_factory):
-    return tmp_path_factory.mktemp("worker_jax_cache")
-
-
 @pytest.fixture
-def worker_compilation_cache(monkeypatch, _session_compilation_cache):
-    """Sweep worker processes started by the test share a persistent compilation cache of
-    this session (workers switch it on from $SOFTRIDGE_COMPILATION_CACHE; the test process
-    itself never does, unless the test runs the CLI in-process — those tests do not use
-    this fixture): a later pool loads the kernels an earlier one compiled."""
+def worker_compilation_cache(monkeypatch):
+    """Sweep worker processes started by the test use the session's persistent compilation
+    cache (workers switch it on from $SOFTRIDGE_COMPILATION_CACHE; softridge's switch in the
+    test process stays off): a pool loads the kernels the tests and earlier pools compiled."""
     from softridge import compilation
 
-    monkeypatch.setenv(compilation.ENV, str(_session_compilation_cache))
-    return _session_compilation_cache
+    directory = os.environ[SESSION_CACHE_ENV]
+    monkeypatch.setenv(compilation.ENV, directory)
+    return directory
 
 
 # --------------------------------------------------------------------------- the examples, executed as notebooks
@@ -121,14 +143,14 @@ class ExecutedExample:
         self.nb, self.seconds, self.out, self.saved, self.result = nb, seconds, out, saved, result
 
 
-def _kernel_env(tmp_path_factory):
-    """The kernels' environment: quick mode, the inline backend, and a JAX persistent
-    compilation cache of this session shared by them (softridge's own is off in the tests,
-    above), so that a kernel loads what an earlier one compiled."""
+def _kernel_env():
+    """The kernels' environment: quick mode, the inline backend, and the session's JAX
+    persistent compilation cache (softridge's own is off in the tests, above), so that a
+    kernel loads what the tests and earlier kernels compiled."""
     from softridge import figures
 
     env = dict(os.environ)
-    env["JAX_COMPILATION_CACHE_DIR"] = str(tmp_path_factory.mktemp("jax_cache"))
+    env["JAX_COMPILATION_CACHE_DIR"] = os.environ[SESSION_CACHE_ENV]
     env.update({figures.QUICK_ENV: "1",  # read inside the kernel by figures.quick_default()
                 "JAX_PLATFORMS": "cpu",
                 "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS": "0",  # every kernel counts (softridge.compilation)
@@ -153,7 +175,7 @@ def example_notebook(tmp_path_factory):
 
     run_dir = tmp_path_factory.mktemp("notebooks")
     saved_root = tmp_path_factory.mktemp("notebook_figures")
-    env = _kernel_env(tmp_path_factory)
+    env = _kernel_env()
     done = {}
 
     def cell(source):

@@ -200,3 +200,26 @@ def test_thin_layer_load_path_takes_few_newton_iterations():
     assert stats.iterations <= 100, stats.iterations  # measured: 81
     assert len(rec.rejected) <= 4, rec.rejected  # measured: 2
     assert ridge._ridge_height(disc, z) == pytest.approx(2.50205254, abs=1e-7)  # before the change: 2.5020525426
+
+
+def test_a_warm_re_solve_starts_from_the_parameter_tangent(solve):
+    """resolve_ridge predicts the new state along dz/dt = −H⁻¹ ∂r/∂t before Newton: at Gent
+    I_m = 10 → 12 (s = 30, coarse) its first residual is far below that of the old state
+    at the new parameters (measured 5.7×: 2.4e-3 against 1.3e-2), and the result is the equilibrium
+    Newton reaches from the old state without a predictor."""
+    from softridge.newton import NewtonOptions, newton
+    from softridge.ridge import factorization, newton_problem, resolve_ridge
+    from softridge.solver_cache import SolverCache
+
+    cache = SolverCache()
+    old = solve(30.0, 120.0, model="gent", I_m=10.0)
+    new = resolve_ridge(old, I_m=12.0, cache=cache)
+    disc = discretize(old.mesh)
+    z_old = disc.reduce(old.displacement, old.pressure)
+    at_new = newton_problem(disc, new.scene.material, new.s, new.scene.gamma_ratio)
+    start = float(np.linalg.norm(at_new.residual(z_old)))
+    print("MEASURED", "warm re-solve", start, new.residual_history[0], new.newton_iterations)
+    assert new.residual_history[0] < start / 3.0, (new.residual_history[0], start)
+    z, stats, _ = newton(at_new, z_old, NewtonOptions(), factorization(old, cache))
+    assert stats.converged and stats.iterations >= new.newton_iterations
+    assert new.ridge_height == pytest.approx(float(z[int(disc.arrays.tip_uy)]), rel=1e-10)

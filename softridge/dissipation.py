@@ -501,6 +501,23 @@ def padded_lines(ls: "LineSampling") -> "LineSampling":
                                nodes=per_line(ls.nodes), values=per_line(ls.values))
 
 
+def one_field(u):
+    """u (n_nodes, 2) as the stack of one field (1, n_nodes, 2): numpy stays numpy.
+
+    So that `padded_displacement` pads it on the host (``jnp.pad`` of a concrete array
+    compiles a kernel per shape); a JAX array (or a traced one) stays one.
+
+    Parameters
+    ----------
+    u : array (n_nodes, 2)
+
+    Returns
+    -------
+    array (1, n_nodes, 2)
+    """
+    return u[None] if isinstance(u, jax.Array) else np.asarray(u, float)[None]
+
+
 def padded_displacement(u, ls: "LineSampling"):
     """Nodal u with the zero rows that make it the size ``ls.recovery`` takes (its bucket).
 
@@ -867,7 +884,7 @@ def beta_parts(u, ls: LineSampling, s, gamma_ratio, kernel):
     -------
     >>> parts = beta_parts(sol.displacement, ls, sol.s, sol.scene.gamma_ratio, 0.25)  # doctest: +SKIP
     """
-    return tuple(x[0] for x in beta_parts_of_fields(jnp.asarray(u)[None], ls, s, gamma_ratio, kernel))
+    return tuple(x[0] for x in beta_parts_of_fields(one_field(u), ls, s, gamma_ratio, kernel))
 
 
 def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel):
@@ -895,7 +912,7 @@ def beta_parts_on_meshes(fields, samplings, s, gamma_ratio, kernel):
     """
     n_lines = np.shape(samplings[0].depths)[0]
     padded = [padded_lines(ls) for ls in samplings]
-    F = jnp.concatenate([_line_F_of_fields(padded_displacement(jnp.asarray(u)[None], ls), lp)
+    F = jnp.concatenate([_line_F_of_fields(padded_displacement(one_field(u), ls), lp)
                          for u, ls, lp in zip(fields, samplings, padded, strict=True)])
     parts = beta_parts_of_line_F(F, padded[0].lines, s, gamma_ratio, kernel)
     return parts[:3] + (parts[3][:, :n_lines],)

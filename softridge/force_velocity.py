@@ -39,7 +39,14 @@ import numpy as np
 from . import linear
 from .angles import surface_energy_ratio
 from .checks import finite_number, is_concrete
-from .dissipation import beta_parts_of_fields, line_sampling, padded_lines, sampling_for, state_displacement
+from .dissipation import (
+    beta_parts_of_fields,
+    line_sampling,
+    one_field,
+    padded_lines,
+    sampling_for,
+    state_displacement,
+)
 from .materials import as_material
 from .resolution import get_resolution, mesh_key
 from .rheology import Rheology, check_rheology
@@ -196,7 +203,7 @@ def delta_cos_from_displacement(u, ls, s, gamma_ratio, rheology, speed):
     delta_cos, error : jax.Array (B,)
     """
     speed = jnp.asarray(speed, float)
-    beta, tip = beta_parts_of_fields(jnp.asarray(u)[None], ls, s, gamma_ratio, rheology.line_kernel(speed))[:2]
+    beta, tip = beta_parts_of_fields(one_field(u), ls, s, gamma_ratio, rheology.line_kernel(speed))[:2]
     factor = rheology.speed_factor(speed, s)
     return beta[0] * factor, tip[0] * factor
 

@@ -30,6 +30,7 @@ from .element import (
     physical_p2_gradients,
 )
 from .mesh import Mesh
+from .unique import unique_with_inverse
 
 
 class MeshArrays(NamedTuple):
@@ -230,7 +231,7 @@ def discretize(mesh: Mesh) -> Discretization:
     keep = np.flatnonzero((r >= 0) & (c >= 0))
     n = free.size
     key = r[keep].astype(np.int64) * n + c[keep]
-    unique_keys, slot = np.unique(key, return_inverse=True)
+    unique_keys, slot = unique_with_inverse(key)
     csr_rows = unique_keys // n
     csr_indices = (unique_keys % n).astype(np.int32)
     csr_indptr = np.searchsorted(csr_rows, np.arange(n + 1)).astype(np.int32)

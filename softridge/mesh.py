@@ -22,6 +22,7 @@ import numpy as np
 
 from .element import p1_values, p2_values
 from .frozen import readonly
+from .unique import unique_with_inverse
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -168,8 +169,9 @@ def _with_midpoints(vertices: np.ndarray, triangles: np.ndarray) -> tuple[np.nda
     """Add one P2 node per unique edge; returns (nodes, elements)."""
     nv = vertices.shape[0]
     local = np.array([[0, 1], [1, 2], [2, 0]])
-    pairs = np.sort(triangles[:, local], axis=-1).reshape(-1, 2)
-    unique, inverse = np.unique(pairs, axis=0, return_inverse=True)
+    pairs = np.sort(triangles[:, local], axis=-1).reshape(-1, 2).astype(np.int64)
+    keys, inverse = unique_with_inverse(pairs[:, 0] * nv + pairs[:, 1])
+    unique = np.stack([keys // nv, keys % nv], axis=1)
     mids = 0.5 * (vertices[unique[:, 0]] + vertices[unique[:, 1]])
     nodes = np.concatenate([vertices, mids])
     elements = np.concatenate([triangles, nv + inverse.reshape(-1, 3)], axis=1)

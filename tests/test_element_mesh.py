@@ -89,3 +89,18 @@ def test_coarsen_inverts_refine():
     np.testing.assert_array_equal(back.surface_edges, base.surface_edges)
     with pytest.raises(ValueError, match=r"^coarsen needs a refined mesh \(level ≥ 1\), got level 0$"):
         coarsen(base)
+
+
+def test_unique_with_inverse_is_numpys_unique():
+    """The stable-sort numbering behind the edges and the Hessian pattern: the same values
+    and inverse as np.unique, on keys with the element-by-element runs and repeats they
+    have in use, and on the edge cases."""
+    from softridge.unique import unique_with_inverse
+
+    rng = np.random.default_rng(3)
+    runs = np.concatenate([np.sort(rng.integers(0, 10**12, 40)) for _ in range(200)])
+    for key in (runs, rng.integers(-5, 5, 1000), np.array([7]), np.array([], np.int64)):
+        values, inverse = unique_with_inverse(key)
+        expected, expected_inverse = np.unique(key, return_inverse=True)
+        assert np.array_equal(values, expected) and np.array_equal(inverse, expected_inverse.ravel())
+        assert np.array_equal(values[inverse], key)

@@ -331,8 +331,9 @@ def _note_strain_limit(err: SolverError, disc: Discretization, material, z: np.n
         err.diagnostics["suggestion"] = (
             f"the layer is at its extensibility limit: the strain margin (1 − I/I_m) is {margin:.1e} at the "
             f"last equilibrium (h_r = {height:.4g} H), and on the symmetry axis the stretch is bounded by "
-            f"{stretch:.4g}, so h_r < {stretch - 1.0:.4g} H for I_m = {material.I_m:g}; a larger I_m or a "
-            "smaller s (a thicker layer) gives a ridge the law can carry")
+            f"{stretch:.4g}, so h_r < {stretch - 1.0:.4g} H for I_m = {material.I_m:g}; near the lock the "
+            "stiffness grows like (1 − I/I_m)⁻², and a finer resolution follows it to a higher load; a larger "
+            "I_m or a smaller s (a thicker layer) gives a ridge the law carries easily")
 
 
 def _keep(cache, solution: RidgeSolution, disc: Discretization, factor) -> None:

@@ -100,3 +100,25 @@ def test_gent_at_its_extensibility_limit_is_refused_with_the_reason():
     assert d["ridge_height_bound"] == pytest.approx((1 + 5**0.5) / 2 - 1, rel=1e-12)
     assert 0.7 * d["ridge_height_bound"] < d["ridge_height_reached"] < d["ridge_height_bound"]  # measured: 0.491
     assert "extensibility limit" in str(info.value) and "h_r < 0.618" in str(info.value)
+
+
+def test_a_strain_locked_gent_layer_opens_the_wedge_beyond_neumann():
+    """Neumann's angle holds where the bulk cannot carry a point force. A Gent layer held
+    at its extensibility limit can (its stiffness diverges there): at I_m = 1, s = 10,
+    θ_S = 82.8° the strain margin 1 − I/I_m is 5e-4 and the tip angle converges under
+    refinement to about 85.6°, not to θ_S (coarse 86.00°, default 85.68°, fine 85.65°);
+    at I_m = 2 (margin 0.09) Neumann holds again (82.84°)."""
+    from softridge import blockwise
+    from softridge.assembly import discretize
+
+    tips = []
+    for resolution in ("coarse", "default"):
+        sol = softridge.solve_ridge(10.0, 82.8, model="gent", I_m=1.0, resolution=resolution)
+        disc = discretize(sol.mesh)
+        margin = blockwise.strain_margin(disc, sol.material, disc.reduce(sol.displacement, sol.pressure))
+        assert 0.0 < margin < softridge.ridge.STRAIN_LIMIT_MARGIN  # measured: 5.2e-4, 5.9e-4
+        tips.append(sol.tip_angle)
+    assert min(tips) > 82.8 + 2.5  # measured: 86.00°, 85.68°
+    assert abs(tips[1] - tips[0]) < 0.15 * (tips[1] - 82.8)  # converging to a wider wedge: 0.33° against 2.9°
+    free = softridge.solve_ridge(10.0, 82.8, model="gent", I_m=2.0, resolution="coarse")
+    assert abs(free.tip_angle - 82.8) < 0.1  # measured: 0.038°

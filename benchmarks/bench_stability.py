@@ -56,7 +56,7 @@ def run_scene(s, theta, model, I_m, resolution) -> dict:
     problems = []
     if not (math.isfinite(sol.ridge_height) and np.all(np.isfinite(sol.displacement))):
         problems.append("non-finite solution")
-    margin = _strain_margin(sol) if sol.material.bounds_strain else None
+    margin = softridge.ridge.strain_margin(sol) if sol.material.bounds_strain else None
     row["strain_margin"] = margin
     if abs(sol.tip_angle - theta) > 0.5:
         # Neumann's angle needs a bulk that cannot carry a point force. A Gent layer held at
@@ -80,15 +80,6 @@ def run_scene(s, theta, model, I_m, resolution) -> dict:
     row["status"] = "silent failure" if problems else "converged"
     row["problems"] = problems
     return row
-
-
-def _strain_margin(sol) -> float:
-    """Smallest 1 − I/I_m over the quadrature points of a solved ridge."""
-    from softridge import blockwise
-    from softridge.assembly import discretize
-
-    disc = discretize(sol.mesh)
-    return float(blockwise.strain_margin(disc, sol.material, disc.reduce(sol.displacement, sol.pressure)))
 
 
 def plot(rows, path):

@@ -336,6 +336,31 @@ def _note_strain_limit(err: SolverError, disc: Discretization, material, z: np.n
             "I_m or a smaller s (a thicker layer) gives a ridge the law carries easily")
 
 
+def strain_margin(solution: RidgeSolution) -> float:
+    """The smallest admissibility margin of a solved ridge over its quadrature points.
+
+    Gent: 1 − I/I_m (below `STRAIN_LIMIT_MARGIN` the layer is at its extensibility limit,
+    where Neumann's angle need not hold at the tip); isochoric forms: det F as well.
+
+    Parameters
+    ----------
+    solution : RidgeSolution
+
+    Returns
+    -------
+    float
+
+    Example
+    -------
+    >>> sol = solve_ridge(10.0, 82.8, model="gent", I_m=1.0)          # doctest: +SKIP
+    >>> strain_margin(sol) < STRAIN_LIMIT_MARGIN                       # doctest: +SKIP
+    True
+    """
+    disc = discretize(solution.mesh)
+    return float(blockwise.strain_margin(disc, solution.material,
+                                         disc.reduce(solution.displacement, solution.pressure)))
+
+
 def _keep(cache, solution: RidgeSolution, disc: Discretization, factor) -> None:
     """What later gradients and warm re-solves on this solution's mesh reuse."""
     cache.put("discretization", solution.mesh, disc)

@@ -108,14 +108,10 @@ def test_a_strain_locked_gent_layer_opens_the_wedge_beyond_neumann():
     θ_S = 82.8° the strain margin 1 − I/I_m is 5e-4 and the tip angle converges under
     refinement to about 85.6°, not to θ_S (coarse 86.00°, default 85.68°, fine 85.65°);
     at I_m = 2 (margin 0.09) Neumann holds again (82.84°)."""
-    from softridge import blockwise
-    from softridge.assembly import discretize
-
     tips = []
     for resolution in ("coarse", "default"):
         sol = softridge.solve_ridge(10.0, 82.8, model="gent", I_m=1.0, resolution=resolution)
-        disc = discretize(sol.mesh)
-        margin = blockwise.strain_margin(disc, sol.material, disc.reduce(sol.displacement, sol.pressure))
+        margin = softridge.ridge.strain_margin(sol)
         assert 0.0 < margin < softridge.ridge.STRAIN_LIMIT_MARGIN  # measured: 5.2e-4, 5.9e-4
         tips.append(sol.tip_angle)
     assert min(tips) > 82.8 + 2.5  # measured: 86.00°, 85.68°

@@ -691,10 +691,27 @@ def _segments(chains: list, parts: int) -> list:
     return out
 
 
+class _NoProgress:
+    """What the sweep calls on its bar when none is shown."""
+
+    def update(self, n: int = 1) -> None:
+        pass
+
+    def set_postfix_str(self, text: str) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
 def _progress_bar(total: int, enabled: bool):
+    # Without a bar no tqdm is made at all: even a disabled one takes tqdm's process-shared lock,
+    # and a process killed while holding it leaves every later tqdm of its forks blocked.
+    if not enabled:
+        return _NoProgress()
     from tqdm.auto import tqdm
 
-    return tqdm(total=total, disable=not enabled, unit="scene", desc="softridge sweep", leave=True)
+    return tqdm(total=total, unit="scene", desc="softridge sweep", leave=True)
 
 
 def _pool_unavailable() -> str | None:

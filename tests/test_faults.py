@@ -171,15 +171,23 @@ def child(root, hook):
         os._exit(0)
 
 
-def trial(root, delay=None, hook=None):
+def trial(root, delay=None, hook=None, patience=60.0):
+    """A child that is not killed on purpose and has not finished after `patience` seconds hung
+    (as in a lock left held by an earlier kill): it is killed and reported, not waited for."""
     pid = os.fork()
     if pid == 0:
         child(root, hook)
     if delay is not None:
         time.sleep(delay)
         os.kill(pid, signal.SIGKILL)
-    _, status = os.waitpid(pid, 0)
-    return {"root": root, "delay": delay, "hook": hook, "killed": os.WIFSIGNALED(status)}
+    start, hung = time.perf_counter(), False
+    while not (done := os.waitpid(pid, os.WNOHANG))[0]:
+        if time.perf_counter() - start > patience:
+            os.kill(pid, signal.SIGKILL)
+            hung = True
+        time.sleep(0.002)
+    status = done[1]
+    return {"root": root, "delay": delay, "hook": hook, "killed": os.WIFSIGNALED(status) and not hung, "hung": hung}
 
 
 plan = json.loads(os.environ["SOFTRIDGE_TEST_PLAN"])
@@ -226,6 +234,7 @@ def test_kills_during_cache_writes_lose_no_finished_scene(standin, reference, tm
     assert proc.returncode == 0, proc.stderr
     report = json.loads(proc.stdout.strip().splitlines()[-1])
     trials = report["trials"]
+    assert not [t for t in trials if t["hung"]], "a sweep forked after a killed one hung"
     partial = mid_file = 0
     for t in trials:
         root = Path(t["root"])
@@ -249,6 +258,18 @@ def test_kills_during_cache_writes_lose_no_finished_scene(standin, reference, tm
     # at each phase deterministically; how many random kills land inside one depends on the
     # machine's speed)
     assert partial >= 5, (partial, mid_file, report["whole_run_s"])
+
+
+def test_a_sweep_without_a_bar_makes_no_tqdm(standin, monkeypatch, tmp_path, capsys):
+    """Even a disabled tqdm takes tqdm's process-shared lock, which a process killed while
+    holding it leaves held for every later fork: without a bar, tqdm is not imported at all."""
+    with monkeypatch.context() as m:
+        m.setitem(sys.modules, "tqdm.auto", None)  # importing it raises
+        ds = softridge.sweep(S[:3], THETA, cache_dir=tmp_path / "quiet", **KW)
+    assert ds.attrs["solved"] == 3 and capsys.readouterr().err == ""
+    softridge.sweep(S[:3], THETA, cache_dir=tmp_path / "shown", **(KW | {"progress": True}))
+    err = capsys.readouterr().err
+    assert "softridge sweep: 100%" in err and "3/3" in err
 
 
 def test_a_solution_file_newer_than_its_outputs_file_is_not_trusted(standin, reference, tmp_path):

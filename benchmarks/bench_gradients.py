@@ -6,12 +6,15 @@ scenes (the cache cleared, JIT already warm from a first scene):
   * β alone (static solve + β),
   * value and gradient of β with respect to every parameter (solve + β + adjoint),
 and reports the ratio. Then it fits n and I_m to the shipped synthetic data set
-(10 thicknesses) from n = 0.5, I_m = 20. Writes benchmarks/results/gradients.json.
+(10 thicknesses) from n = 0.5, I_m = 20, each from an empty cache: on one thread (which
+compiles the kernels of the fit's meshes), on the default workers (one thread per core),
+and on one thread again. Writes benchmarks/results/gradients.json.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -49,15 +52,23 @@ def main(resolution: str = "default") -> dict:
         print(f"s={s * 1.01:g} θ={theta:g} n={n:g} I_m={I_m}: β {t_value:.2f} s, value+grad {t_grad:.2f} s, "
               f"ratio {t_grad / t_value:.2f}", flush=True)
 
-    softridge.default_cache().clear()
     data = softridge.load_beta_data(HERE.parent / "examples" / "data" / "synthetic_beta_gent.csv")
-    t0 = time.perf_counter()
-    fit = softridge.fit_beta(data, fit=("n", "I_m"), n=0.5, I_m=20.0, resolution=resolution)
-    t_fit = time.perf_counter() - t0
-    fit_row = fit.summary() | {"wall_time_s": t_fit, "points": len(data), "true": {"n": 0.3, "I_m": 10.0}}
-    print(f"fit of {len(data)} points: n = {fit.estimates['n']:.4f} ± {fit.standard_errors['n']:.4f}, "
-          f"I_m = {fit.estimates['I_m']:.3f} ± {fit.standard_errors['I_m']:.3f} (true 0.3, 10); "
-          f"{fit.evaluations} evaluations, {fit.cold_solves} cold + {fit.warm_solves} warm solves, {t_fit:.1f} s")
+    runs = []
+    for workers in (1, None, 1):
+        softridge.default_cache().clear()
+        t0 = time.perf_counter()
+        fit = softridge.fit_beta(data, fit=("n", "I_m"), n=0.5, I_m=20.0, resolution=resolution, workers=workers)
+        runs.append((fit, time.perf_counter() - t0))
+        print(f"fit of {len(data)} points, workers={workers}: n = {fit.estimates['n']:.4f} ± "
+              f"{fit.standard_errors['n']:.4f}, I_m = {fit.estimates['I_m']:.3f} ± {fit.standard_errors['I_m']:.3f} "
+              f"(true 0.3, 10); {fit.evaluations} evaluations, {fit.cold_solves} cold + {fit.warm_solves} warm "
+              f"solves, {runs[-1][1]:.1f} s", flush=True)
+    (_, t_first), (fit, t_fit), (one, t_one) = runs
+    fit_row = fit.summary() | {"wall_time_s": t_fit, "points": len(data), "true": {"n": 0.3, "I_m": 10.0},
+                               "workers": os.cpu_count() or 1, "wall_time_one_thread_s": t_one,
+                               "wall_time_first_fit_one_thread_s": t_first,
+                               "max_rel_difference_to_one_thread": max(
+                                   abs(fit.estimates[k] / one.estimates[k] - 1.0) for k in ("n", "I_m"))}
     out = {"resolution": resolution, "machine": machine(), "gradients": rows, "fit": fit_row}
     (HERE / "results").mkdir(exist_ok=True)
     (HERE / "results" / "gradients.json").write_text(json.dumps(out, indent=1, default=float))

@@ -283,7 +283,12 @@ def main() -> str:
         lines += ["", f"Fit of n and I_m to the {f['points']}-point synthetic set ({grad['resolution']} resolution): "
                   f"n = {f['n']:.4f} ± {f['n_err']:.4f}, I_m = {f['I_m']:.3f} ± {f['I_m_err']:.3f} (true 0.3, 10), "
                   f"{f['evaluations']} evaluations, {f['cold_solves']} cold + {f['warm_solves']} warm solves, "
-                  f"{f['wall_time_s']:.0f} s. Target ratio ≤ 1.5.", ""]
+                  f"{f['wall_time_s']:.0f} s"
+                  + (f" on {f['workers']} threads ({f['wall_time_one_thread_s']:.0f} s on one, "
+                     f"{f['wall_time_first_fit_one_thread_s']:.0f} s on one in the process's first fit, which "
+                     f"compiles; estimates within {f['max_rel_difference_to_one_thread']:.0e} relative)"
+                     if "workers" in f else "")
+                  + ". Target ratio ≤ 1.5.", ""]
     lin = _load("linear.json")
     if lin:
         sr_, q = lin["softridge"], lin.get("scipy_quad", {})

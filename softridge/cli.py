@@ -74,6 +74,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="robust loss of the residuals (default: plain least squares)")
     f.add_argument("--out", type=Path, default=None, help="write OUT.png (data, fit, linear and NH curves), OUT.json")
     f.add_argument("--no-compare", action="store_true", help="skip the Neo-Hookean comparison curve (saves solves)")
+    f.add_argument("--workers", type=int, default=None,
+                   help="threads solving the data points side by side (default: one per core)")
     f.add_argument("--json", action="store_true", help="end stdout with one JSON line of the results")
     fo = sub.add_parser("force", help="force–velocity curve D(U), F = D/U, cos θ_eq − cos θ for a rheology "
                         "(see softridge.force_velocity)")
@@ -158,7 +160,7 @@ def _fit(args) -> int:
         _writable_folder(args.out)  # before the fit, not after it
     _setup()
     res = fit_beta(data, fit=names, theta_s=args.theta, n=args.n0, I_m=args.Im0, resolution=args.resolution,
-                   method=args.method, loss=args.loss, progress=True)
+                   method=args.method, loss=args.loss, progress=True, workers=args.workers)
     e, err = res.estimates, res.standard_errors
     for k in res.fitted:
         print(f"{k:10s} = {e[k]:.6g} ± {err[k]:.2g}")

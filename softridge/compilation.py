@@ -22,6 +22,7 @@ import functools
 import hashlib
 import math
 import os
+import threading
 from pathlib import Path
 
 ENV = "SOFTRIDGE_COMPILATION_CACHE"
@@ -203,7 +204,7 @@ def _exported(jitted, name, tree, leaves, statics, directory: Path):
             data = module.serialize()
         except Exception:  # nothing to keep (or no flatbuffers): the plain jit
             return flat
-        part = path.with_suffix(f".{os.getpid()}.part")
+        part = path.with_suffix(f".{os.getpid()}.{threading.get_ident()}.part")  # threads export side by side too
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             part.write_bytes(data)

@@ -9,7 +9,8 @@ Jacobian is exact: ∂β/∂n directly, ∂β/∂(material) by one adjoint solve
 bounds.
 
 Cost: each data point is solved cold once, started from the solution of the next thicker
-point (data taken in order of s); later evaluations change the material only,
+point of its chain (the points in order of s, dealt to ``workers`` threads in turn, which
+solve side by side); later evaluations change the material only,
 which keeps the point's mesh, so they are warm Newton re-solves of a few iterations
 (`ridge.solution_for`); a change of n or A needs no solve at all. The fit counts what it
 did and reports it.
@@ -20,9 +21,11 @@ the optimum, scaled by the residual variance when no σ are given.
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import dataclasses
 import math
 import numbers
+import os
 import sys
 import time
 from typing import Callable
@@ -203,10 +206,16 @@ class _Model:
     """A·β at the data points and its exact Jacobian in the free parameters, counting
     the solves it causes. Free coordinates: n as it is; positive parameters in log."""
 
-    def __init__(self, s, theta, material, fit, start, resolution, sampling, cache):
+    def __init__(self, s, theta, material, fit, start, resolution, sampling, cache, workers=1):
         self.s, self.theta, self.material, self.fit = s, theta, material, fit
         self.start, self.res, self.smp, self.cache = start, resolution, sampling, cache
         self.counts = {"cold": 0, "warm": 0, "cached": 0}
+        # the thicknesses in order, dealt to the workers in turn: each walks its chain in order
+        # of s, so that a cold solve starts from the chain's previous (thicker) point; the
+        # points of one thickness share its solve
+        thicknesses, which = np.unique(s, return_inverse=True)
+        points = [np.flatnonzero(which == k) for k in range(thicknesses.size)]
+        self.chains = [points[k::workers] for k in range(min(workers, thicknesses.size))]
         # positive parameters (open bound 0: Gent's I_m, the amplitude) in log; others raw,
         # within their ranges (Yeoh's c2 ≥ 0 may reach 0)
         self.ranges = {"n": (*N_BOUNDS, True), "amplitude": (0.0, math.inf)} | dict(material.ranges)
@@ -232,17 +241,31 @@ class _Model:
         return dataclasses.replace(self.material, **{k: p[k] for k in self.material.parameters}).checked()
 
     def evaluate(self, x, with_jacobian: bool):
-        """(A β_i, ∂(A β_i)/∂x) at the free parameters x."""
+        """(A β_i, ∂(A β_i)/∂x) at the free parameters x: the chains on threads of their own
+        (JAX, SuperLU and NumPy release the GIL while they compute)."""
         p = self.physical(x)
         material = self.material_at(p)
         values, jac = np.empty(self.s.size), np.zeros((self.s.size, len(self.fit)))
+        if len(self.chains) == 1:
+            done = [self._chain(self.chains[0], p, material, with_jacobian, values, jac)]
+        else:
+            with cf.ThreadPoolExecutor(len(self.chains), thread_name_prefix="softridge-fit") as pool:
+                done = list(pool.map(lambda c: self._chain(c, p, material, with_jacobian, values, jac), self.chains))
+        for how in done:
+            for k, v in how.items():
+                self.counts[k] += v
+        return values, jac
+
+    def _chain(self, chain, p, material, with_jacobian, values, jac) -> dict:
+        """Fill the rows of one chain's points; the solves it caused, by kind."""
+        counts = dict.fromkeys(self.counts, 0)
         neighbour = None
-        for i in np.argsort(self.s, kind="stable"):  # by thickness: a cold solve starts from its neighbour
-            si = self.s[i]
-            scene = Scene(float(si), self.theta, material)
+        for same in chain:
+            i = same[0]
+            scene = Scene(float(self.s[i]), self.theta, material)
             sol, how = solution_for(scene, self.res, self.cache, neighbour=neighbour)
             neighbour = sol
-            self.counts[how] += 1
+            counts[how] += 1
             ls = self.cache.get("sampling", (mesh_key(scene, self.res), self.smp),
                                 lambda sol=sol: line_sampling(sol, self.smp, cache=self.cache))
             if with_jacobian:
@@ -250,13 +273,13 @@ class _Model:
                 for j, k in enumerate(self.fit):
                     d = b if k == "amplitude" else (g["n"] if k == "n" else g["material"].parameters[k])
                     d *= p["amplitude"] if k != "amplitude" else 1.0
-                    jac[i, j] = d * (p[k] if self.log[k] else 1.0)
+                    jac[same, j] = d * (p[k] if self.log[k] else 1.0)
             else:
                 from .dissipation import beta_from_displacement
 
                 b = float(beta_from_displacement(sol.displacement, ls, scene.s, scene.gamma_ratio, p["n"]))
-            values[i] = p["amplitude"] * b
-        return values, jac
+            values[same] = p["amplitude"] * b
+        return counts
 
 
 def fit_beta(
@@ -277,6 +300,7 @@ def fit_beta(
     method: str = "trf",
     progress: bool | Callable[[dict], None] = False,
     cache=None,
+    workers: int | None = None,
 ) -> FitResult:
     """Fit the parameters named in ``fit`` to measured β against thickness.
 
@@ -309,6 +333,12 @@ def fit_beta(
         True prints one line per evaluation to stderr; a callable receives a dict.
     cache : SolverCache, optional
         Where the solutions of the data points are kept (a second fit reuses them).
+    workers : int, optional
+        Threads that solve the data points of an evaluation side by side (default: one
+        per core, at most one per thickness). Each takes every ``workers``-th thickness in
+        order of s. The estimates agree with ``workers=1`` to the solver's tolerance; only
+        ``workers=1`` repeats them bit for bit (the warm starts a thread finds in the
+        shared cache depend on the order the threads stored their solutions).
 
     Returns
     -------
@@ -369,6 +399,9 @@ def fit_beta(
         raise ValueError(f"f_scale must be a finite real number > 0, got {f_scale!r}")
     if not (isinstance(method, str) and method in METHODS):
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, numbers.Integral)
+                                or workers < 1):
+        raise ValueError(f"workers must be an integer ≥ 1 or None, got {workers!r}")
     res = get_resolution(resolution)
     smp = sampling_for(res)
     if s.ndim != 1 or s.size == 0 or s.shape != beta_data.shape:
@@ -393,7 +426,8 @@ def fit_beta(
 
     cache = resolve_cache(cache)
     start = {"n": float(n), **{k: float(v) for k, v in mat.parameters.items()}, "amplitude": float(amplitude)}
-    m = _Model(s, theta, mat, fit, start, res, smp, cache)
+    workers = int(workers) if workers is not None else os.cpu_count() or 1
+    m = _Model(s, theta, mat, fit, start, res, smp, cache, workers)
     history, counts = [], {"evaluations": 0, "jacobians": 0}
     memo = {}
 

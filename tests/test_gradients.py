@@ -115,8 +115,17 @@ def synthetic():
                                          resolution="coarse")
 
 
-def test_fit_recovers_the_parameters_that_made_the_data(synthetic):
-    res = softridge.fit_beta(synthetic, fit=("n", "I_m"), n=0.5, I_m=20.0, resolution="coarse")
+FIT = dict(fit=("n", "I_m"), n=0.5, I_m=20.0, resolution="coarse")
+
+
+@pytest.fixture(scope="module")
+def two_thread_fit(synthetic):
+    """The synthetic fit on two threads (the data generation's solutions in the default cache)."""
+    return softridge.fit_beta(synthetic, **FIT, workers=2)
+
+
+def test_fit_recovers_the_parameters_that_made_the_data(synthetic, two_thread_fit):
+    res = two_thread_fit
     assert res.converged
     # the data generation solved these scenes: later points are warm re-solves, but for a
     # trust-region step to I_m ≈ 2 (measured) where the homotopy from I_m = 10 stalls at s = 100
@@ -129,20 +138,36 @@ def test_fit_recovers_the_parameters_that_made_the_data(synthetic):
     assert res.evaluations < 20
 
 
-def test_the_fits_cold_solves_start_from_the_thicker_neighbour():
+@pytest.mark.parametrize("workers", [1, 2])
+def test_the_fits_cold_solves_start_from_the_thicker_neighbour(workers):
     """Points the cache does not hold are solved in order of s (whatever the data's order),
-    each from the solution of the next thicker point (solve_ridge's initial_guess), and
-    reach the discrete solution a solve from rest finds."""
+    dealt to the threads in turn: each from the solution of its thread's previous (thicker)
+    point (solve_ridge's initial_guess), and reach the discrete solution a solve from rest
+    finds."""
     cache = softridge.SolverCache()
-    s = np.array([1.9, 1.0])
-    res = softridge.fit_beta((s, np.array([0.1, 0.1])), fit=("n",), theta_s=120.0, model="neo-hookean",
-                             resolution="coarse", cache=cache)
-    assert res.cold_solves == 2 and res.warm_solves == 0
+    s = np.array([1.9, 1.0, 2.6, 1.4])
+    res = softridge.fit_beta((s, np.full(4, 0.1)), fit=("n",), theta_s=120.0, model="neo-hookean",
+                             resolution="coarse", cache=cache, workers=workers)
+    assert res.cold_solves == 4 and res.warm_solves == 0
     solutions = {key[0].s: sol for key, sol in cache.items("solution")}
-    assert not solutions[1.0].timings["warm_start"] and solutions[1.9].timings["warm_start"]
+    # the heads of the chains (1.0, 1.4, 1.9, 2.6), or (1.0, 1.9) and (1.4, 2.6)
+    from_rest = {1: [1.0], 2: [1.0, 1.4]}[workers]
+    assert sorted(x for x, sol in solutions.items() if not sol.timings["warm_start"]) == from_rest
     rest = softridge.solve_ridge(1.9, 120.0, resolution="coarse", cache=softridge.SolverCache())
     assert not rest.timings["warm_start"]
     assert solutions[1.9].ridge_height == pytest.approx(rest.ridge_height, rel=1e-11)  # the tolerance; measured 4.4e-16
+
+
+def test_a_fit_on_two_threads_agrees_with_one(synthetic, two_thread_fit):
+    """The estimates of two threads are those of one to the solver's tolerance (here one
+    thread starts from rest, the two from the data generation's solutions)."""
+    one = softridge.fit_beta(synthetic, **FIT, workers=1, cache=softridge.SolverCache())
+    two = two_thread_fit
+    assert two.evaluations == one.evaluations
+    for name in ("n", "I_m"):  # measured: 7e-13 relative (I_m), 1e-14 (n)
+        assert two.estimates[name] == pytest.approx(one.estimates[name], rel=1e-10, abs=0.0), name
+        assert two.standard_errors[name] == pytest.approx(one.standard_errors[name], rel=1e-10), name
+    np.testing.assert_allclose(two.beta_fit, one.beta_fit, rtol=1e-10)  # measured 7e-14
 
 
 def test_fit_input_errors(synthetic):

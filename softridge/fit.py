@@ -27,6 +27,7 @@ import math
 import numbers
 import os
 import sys
+import threading
 import time
 from typing import Callable
 
@@ -246,21 +247,37 @@ class _Model:
         p = self.physical(x)
         material = self.material_at(p)
         values, jac = np.empty(self.s.size), np.zeros((self.s.size, len(self.fit)))
+        stop = threading.Event()  # a failed chain (or an interrupt) stops the others at their next point
+
+        def run(chain):
+            try:
+                return self._chain(chain, p, material, with_jacobian, values, jac, stop)
+            except BaseException:
+                stop.set()
+                raise
+
         if len(self.chains) == 1:
-            done = [self._chain(self.chains[0], p, material, with_jacobian, values, jac)]
+            done = [run(self.chains[0])]
         else:
             with cf.ThreadPoolExecutor(len(self.chains), thread_name_prefix="softridge-fit") as pool:
-                done = list(pool.map(lambda c: self._chain(c, p, material, with_jacobian, values, jac), self.chains))
+                futures = [pool.submit(run, c) for c in self.chains]
+                try:
+                    done = [f.result() for f in futures]
+                except BaseException:
+                    stop.set()
+                    raise
         for how in done:
             for k, v in how.items():
                 self.counts[k] += v
         return values, jac
 
-    def _chain(self, chain, p, material, with_jacobian, values, jac) -> dict:
+    def _chain(self, chain, p, material, with_jacobian, values, jac, stop) -> dict:
         """Fill the rows of one chain's points; the solves it caused, by kind."""
         counts = dict.fromkeys(self.counts, 0)
         neighbour = None
         for same in chain:
+            if stop.is_set():
+                break
             i = same[0]
             scene = Scene(float(self.s[i]), self.theta, material)
             sol, how = solution_for(scene, self.res, self.cache, neighbour=neighbour)

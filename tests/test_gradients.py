@@ -1,5 +1,6 @@
 """Implicit derivatives of β and h_r against central differences of converged re-solves."""
 
+import importlib
 import json
 
 import jax
@@ -9,6 +10,7 @@ import pytest
 
 import softridge
 from softridge.dissipation import beta_from_displacement, line_sampling
+from softridge.errors import SolverError
 from softridge.ridge import solution_for
 from softridge.scene import as_scene
 
@@ -168,6 +170,30 @@ def test_a_fit_on_two_threads_agrees_with_one(synthetic, two_thread_fit):
         assert two.estimates[name] == pytest.approx(one.estimates[name], rel=1e-10, abs=0.0), name
         assert two.standard_errors[name] == pytest.approx(one.standard_errors[name], rel=1e-10), name
     np.testing.assert_allclose(two.beta_fit, one.beta_fit, rtol=1e-10)  # measured 7e-14
+
+
+def test_a_failed_thread_stops_the_others(monkeypatch):
+    """A point that cannot be solved ends the evaluation: the other thread finishes the point
+    it is at and starts no other (thread 1 takes s = 1 and 3, thread 2 s = 2 and 4)."""
+    import time
+
+    fit_module = importlib.import_module("softridge.fit")
+    started = []
+
+    def refuse_s1(scene, *args, **kwargs):
+        started.append(scene.s)
+        if scene.s == 1.0:
+            time.sleep(0.2)  # thread 2 has started its first point
+            raise SolverError("stand-in refusal", {"scene": scene})
+        time.sleep(0.5)  # thread 1 has failed by the time this point is done
+        return solution_for(scene, *args, **kwargs)
+
+    monkeypatch.setattr(fit_module, "solution_for", refuse_s1)
+    s = np.array([1.0, 2.0, 3.0, 4.0])
+    with pytest.raises(SolverError, match="stand-in refusal"):
+        softridge.fit_beta((s, np.full(4, 0.1)), fit=("n",), theta_s=120.0, model="neo-hookean", resolution="coarse",
+                           workers=2, cache=softridge.SolverCache())
+    assert sorted(started) == [1.0, 2.0]
 
 
 def test_fit_input_errors(synthetic):

@@ -151,8 +151,7 @@ def _sweep(args) -> int:
 def _fit(args) -> int:
     from . import linear
     from .data import load_beta_data
-    from .differentiable import beta_value
-    from .fit import fit_beta
+    from .fit import beta_curve, fit_beta
 
     data = load_beta_data(args.data)
     names = tuple(x.strip() for x in args.fit.split(",") if x.strip())
@@ -174,8 +173,9 @@ def _fit(args) -> int:
         g = surface_energy_ratio(res.theta_s)
         compare = {"linear theory": (res.s, e["amplitude"] * linear.beta_hat(res.s, e["n"], g))}
         if not args.no_compare:
-            compare["Neo-Hookean"] = (res.s, [e["amplitude"] * float(beta_value(
-                float(si), res.theta_s, e["n"], resolution=res.resolution)) for si in res.s])
+            compare["Neo-Hookean"] = (res.s, e["amplitude"] * beta_curve(res.s, res.theta_s, e["n"], "neo-hookean",
+                                                                         resolution=res.resolution,
+                                                                         workers=args.workers))
         with _file_plots():
             plot_fit(res, str(args.out) + ".png", compare=compare)
         Path(str(args.out) + ".json").write_text(json.dumps(summary | {

@@ -196,6 +196,24 @@ def test_a_failed_thread_stops_the_others(monkeypatch):
     assert sorted(started) == [1.0, 2.0]
 
 
+def test_beta_curve_is_beta_value_at_each_thickness(monkeypatch):
+    """The curve of a fitted model (and the synthetic data, the command line's comparison):
+    the scenes on two threads, each cold solve from its thread's previous point, give β of
+    each scene solved alone."""
+    from softridge.fit import beta_curve
+
+    s = np.array([1.9, 1.0, 1.4])
+    curve = beta_curve(s, 120.0, 0.3, resolution="coarse", cache=softridge.SolverCache(), workers=2)
+    alone = [float(softridge.beta_value(x, 120.0, 0.3, resolution="coarse", cache=softridge.SolverCache())) for x in s]
+    np.testing.assert_allclose(curve, alone, rtol=1e-12)  # measured 2.1e-14
+    fit_module = importlib.import_module("softridge.fit")
+    monkeypatch.setattr(fit_module, "solution_for", lambda *a, **k: pytest.fail("solved despite bad input"))
+    with pytest.raises(ValueError, match="^s "):
+        beta_curve([1.0, -1.0], 120.0, 0.3)
+    with pytest.raises(ValueError, match="^workers must be an integer ≥ 1 or None, got 0$"):
+        beta_curve([1.0], 120.0, 0.3, workers=0)
+
+
 def test_fit_input_errors(synthetic):
     with pytest.raises(ValueError, match=r"^fit: unknown parameter 'I_m' for the neo-hookean law; "
                                          r"choose from \('n', 'amplitude'\)$"):

@@ -177,8 +177,11 @@ def beta_curve(s, theta_s, n, material=None, *, resolution="default", cache=None
     validate_n(n)
     mat = as_material(material)
     res = get_resolution(resolution)
+    workers = _workers(workers)
+    if s.size == 0:
+        return np.empty(s.shape)
     start = {"n": float(n), **{k: float(v) for k, v in mat.parameters.items()}, "amplitude": 1.0}
-    m = _Model(s.ravel(), theta, mat, (), start, res, sampling_for(res), resolve_cache(cache), _workers(workers))
+    m = _Model(s.ravel(), theta, mat, (), start, res, sampling_for(res), resolve_cache(cache), workers)
     return m.evaluate(np.zeros(0), with_jacobian=False)[0].reshape(s.shape)
 
 

@@ -212,6 +212,7 @@ def test_beta_curve_is_beta_value_at_each_thickness(monkeypatch):
         beta_curve([1.0, -1.0], 120.0, 0.3)
     with pytest.raises(ValueError, match="^workers must be an integer ≥ 1 or None, got 0$"):
         beta_curve([1.0], 120.0, 0.3, workers=0)
+    assert beta_curve([], 120.0, 0.3).shape == (0,)
 
 
 def test_fit_input_errors(synthetic):

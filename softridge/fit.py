@@ -180,9 +180,14 @@ def beta_curve(s, theta_s, n, material=None, *, resolution="default", cache=None
     workers = _workers(workers)
     if s.size == 0:
         return np.empty(s.shape)
-    start = {"n": float(n), **{k: float(v) for k, v in mat.parameters.items()}, "amplitude": 1.0}
+    start = _parameters(n, mat, 1.0)
     m = _Model(s.ravel(), theta, mat, (), start, res, sampling_for(res), resolve_cache(cache), workers)
     return m.evaluate(np.zeros(0), with_jacobian=False)[0].reshape(s.shape)
+
+
+def _parameters(n, material, amplitude) -> dict:
+    """The model's parameters by name: n, the material's, the amplitude A."""
+    return {"n": float(n), **{k: float(v) for k, v in material.parameters.items()}, "amplitude": float(amplitude)}
 
 
 def _workers(workers) -> int:
@@ -499,7 +504,7 @@ def fit_beta(
         raise ValueError(f"fit: {len(fit)} parameters from {s.size} data points is underdetermined")
 
     cache = resolve_cache(cache)
-    start = {"n": float(n), **{k: float(v) for k, v in mat.parameters.items()}, "amplitude": float(amplitude)}
+    start = _parameters(n, mat, amplitude)
     m = _Model(s, theta, mat, fit, start, res, smp, cache, workers)
     history, counts = [], {"evaluations": 0, "jacobians": 0}
     memo = {}

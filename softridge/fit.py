@@ -34,7 +34,7 @@ from typing import Callable
 import numpy as np
 
 from .checks import is_complex, is_finite_real, validate_n
-from .dissipation import line_sampling, sampling_for
+from .dissipation import beta_from_displacement, line_sampling, sampling_for
 from .errors import SolverError
 from .frozen import FrozenDict, freeze
 from .materials import Material, as_material
@@ -356,8 +356,6 @@ class _Model:
                     d *= p["amplitude"] if k != "amplitude" else 1.0
                     jac[same, j] = d * (p[k] if self.log[k] else 1.0)
             else:
-                from .dissipation import beta_from_displacement
-
                 b = float(beta_from_displacement(sol.displacement, ls, scene.s, scene.gamma_ratio, p["n"]))
             values[same] = p["amplitude"] * b
         return counts

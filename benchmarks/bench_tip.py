@@ -13,10 +13,12 @@ travels towards +X), where eq. (34) puts the maximum.
   and, at a 1e-5 tip, the ring resolution ladder of 1, 2, 3 refinements (elements per
   ring ×2 per level) — on a self-similar graded mesh the discrete ratio at R → 0 tends
   to a mesh-dependent constant A_h, set by the elements per ring, not by the tip size;
-  and a 1e-7 tip at 3 refinements. The angular profile at the smallest R carries two
+  and a 1e-7 tip at 3 and at 4 refinements. The angular profile at the smallest R carries two
   errors: the next term of the tip expansion, which decays like R^κ (at a 1e-5 tip, 3 and
   4 refinements gave the same 6.3 %), and the discretisation, set by the elements per
-  ring: it needs the small tip and the fine rings together.
+  ring: it needs the small tip and the fine rings together. At 4 refinements the angular
+  cells take twice the default points per line (`angular_sampling`): the quadrature floor
+  falls, and the element-edge spikes, smaller on the finer rings, are still averaged.
 * Estimator: `softridge.tip.epsilon_polar` with a window of one ring ratio (2) in R:
   the point values oscillate log-periodically with the rings (kinks of the recovered
   metric at element edges; ±20 % at 1 refinement); the window mean is smooth. The point
@@ -73,7 +75,19 @@ def resolutions(quick: bool):
                   "ladder") for r in (1, 3)]
         # the smallest R and the finer rings together: the angular profile's two errors
         rows.append(("tip 1e-07, 3 ref.", Resolution("tip1e-07r3", 2, RING, 1.5, 16.0, 3, tip_fraction=1e-7), "tip"))
+        # and once more: the element-edge spikes shrink with the rings, so the angular cells
+        # can take the lines' points twice as dense (a lower quadrature floor) without
+        # resolving the spikes instead of averaging them
+        rows.append(("tip 1e-07, 4 ref.", Resolution("tip1e-07r4", 2, RING, 1.5, 16.0, 4, tip_fraction=1e-7), "tip"))
     return rows
+
+
+def angular_sampling(res):
+    """The line sampling of the angular profile: the default one, twice its points at 4 refinements."""
+    from softridge.dissipation import Sampling, get_sampling
+
+    default = get_sampling("default")
+    return Sampling(default.lines_per_octave, 2 * default.points) if res.refinements >= 4 else default
 
 
 def fit_two_term(R, ratio):
@@ -139,14 +153,15 @@ def run_one(label, res, ns, quick) -> dict:
         ratio, eps = avg.ratio[:, 0], avg.epsilon[:, 0]
         fit = fit_two_term(R / S, ratio)
         decade = R <= 10.0 * R[0] * 1.0001
-        ang = tip.epsilon_polar(sol, n, R[:1], phis, window=RING, per_window=per_window, angle_window=ANGLE_CELL)
-        ang_points = tip.epsilon_polar(sol, n, R[:1], phis, window=RING, per_window=per_window)
+        smp = angular_sampling(res)
+        ang = tip.epsilon_polar(sol, n, R[:1], phis, smp, window=RING, per_window=per_window, angle_window=ANGLE_CELL)
+        ang_points = tip.epsilon_polar(sol, n, R[:1], phis, smp, window=RING, per_window=per_window)
         shape = np.asarray(asymptotics.epsilon_angular(phis, n))
         k = int(np.argmax(shape))
         num = ang.epsilon[0] / ang.epsilon[0, k]
         exact = shape / shape[k]
         ar = ang.ratio[0]
-        floor = np.array([tip.fold_map_line_ratio(R[:1], p, THETA, n, sol.mesh.width)[0] for p in phis])
+        floor = np.array([tip.fold_map_line_ratio(R[:1], p, THETA, n, sol.mesh.width, smp)[0] for p in phis])
         quad = tip.fold_map_line_ratio(R[[0, -1]], PHI, THETA, n, sol.mesh.width)
         entry = {
             "ratio_window_mean": list(ratio), "ratio_pointwise": list(pts.ratio[:, 0]),
@@ -155,7 +170,7 @@ def run_one(label, res, ns, quick) -> dict:
             "exponent_inner_decade_pointwise": slope(R[decade], pts.epsilon[decade, 0]),
             "expected_exponent": -(1.0 + n),
             "angular": {"R_over_ec": float(R[0] / S), "Phi": list(phis), "profile": list(num), "exact": list(exact),
-                        "ratio": list(ang.ratio[0]), "angle_cell": ANGLE_CELL,
+                        "ratio": list(ang.ratio[0]), "angle_cell": ANGLE_CELL, "points_per_line": smp.points,
                         "ratio_points_in_phi": list(ang_points.ratio[0]),
                         "ratio_deviation_max_points_in_phi": float(np.max(np.abs(ang_points.ratio[0] - 1.0))),
                         "fold_map_quadrature_ratio": list(floor),

@@ -252,19 +252,20 @@ def main() -> str:
                   "the point values spike where a ray crosses an element edge); the line quadrature alone, on "
                   "the exact fold map, is the floor.", "",
                   "| tip element [γ_s/G] | refinements | DOFs | n | A | exponent (expected) | angular deviation "
-                  "| quadrature floor |",
-                  "|---|---|---|---|---|---|---|---|"]
+                  "| quadrature floor | points per line (angular) |",
+                  "|---|---|---|---|---|---|---|---|---|"]
         for r in tipd["rows"]:
             if not r.get("n"):
                 lines.append(f"| {r['tip_fraction']:g} | {r['refinements']} | — | — | refused: "
-                             f"SolverError, load reached {r.get('load_reached', float('nan')):.3g} | | | |")
+                             f"SolverError, load reached {r.get('load_reached', float('nan')):.3g} | | | | |")
                 continue
             for n, x in r["n"].items():
                 f = x["fit"]
                 lines.append(f"| {r['tip_fraction']:g} | {r['refinements']} | {r['dofs']} | {n} | "
                              f"{f['A']:.3f} ± {f['A_uncertainty']:.3f} | {x['exponent_inner_decade']:.3f} "
                              f"({x['expected_exponent']:.2f}) | {x['angular']['ratio_deviation_max']:.3f} | "
-                             f"{x['angular']['quadrature_floor_max']:.3f} |")
+                             f"{x['angular']['quadrature_floor_max']:.3f} | "
+                             f"{x['angular'].get('points_per_line', '—')} |")
         for n, lad in tipd["ring_ladder"].items():
             if lad:
                 lines += ["", f"n = {n}: the limit A over 1, 2, 3 ring refinements, "

@@ -47,7 +47,7 @@ import numpy as np
 from .checks import is_complex, is_concrete, is_finite_real
 from .compilation import bucket, bucket_following, to_device
 from .element import TRI_POINTS, p2_values, physical_p2_gradients
-from .kernel import PowerLaw, as_kernel, span_for
+from .kernel import PowerLaw, adjacent_slope_weights, as_kernel, interval_slopes, span_for
 from .locate import locate
 from .solution import RidgeSolution
 from .solver_cache import resolve_cache
@@ -1020,9 +1020,15 @@ class DissipationFields:
 
 @jax.jit
 def _fields_on_line(x, C, Cinv, kernel):
-    """S^{ij} at the samples, then α, D𝒲/Dt, ε (without the prefactor)."""
+    """S^{ij} at the samples, then α, D𝒲/Dt, ε (without the prefactor).
+
+    The memory integral S^{ij} = ∫_{X̃>X} k(X̃ − X) 𝒢^{ij}′ dX̃ (eq. (28)) takes 𝒢^{ij}′
+    constant on each interval, and on the interval right after the sample, where the
+    kernel is singular, linear too (`kernel.adjacent_slope_weights`): the constant alone
+    leaves an error ∝ h^{2−n} there, first order in the points per line at n = 0.75."""
     b = jnp.diff(_components(Cinv), axis=0) / jnp.diff(x)[:, None]  # 𝒢^{ij}′ per interval
     S = kernel.point_weights(x) @ b  # (P, 3)
+    S = S.at[:-1].add(adjacent_slope_weights(kernel, x)[:, None] * interval_slopes(x, b))
     G = _components(C) * _CONTRACT
     # 𝒢′ and S′ at samples: centred differences on the (non-uniform) samples
     dG = jnp.gradient(G, x, axis=0)
@@ -1093,7 +1099,8 @@ def fields_from_metric(X, C, Cinv, n, s, gamma_ratio):
     """α, D𝒲/Dt and ε on one full line, from a metric given at its samples.
 
     The steps of `dissipation_fields` (metric linear between samples, exact kernel
-    weights of the memory integral, centred differences), for a metric that need not
+    weights of the memory integral, with the limited slope of its integrand on the
+    interval after each sample, centred differences), for a metric that need not
     come from a solved ridge — e.g. the exact fold map
     (`softridge.asymptotics.fold_map_metric`), which isolates the error of the line
     quadrature (`softridge.tip.fold_map_line_ratio`).

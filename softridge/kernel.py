@@ -617,6 +617,57 @@ def _interval_means(a, e, degree):
     return [sum(a**i * e ** (q - i) for i in range(q + 1)) / (q + 1) for q in range(degree)]
 
 
+def adjacent_slope_weights(kernel, x):
+    """Weights of the slope of a piecewise-linear integrand on the interval after each sample.
+
+    w_j = ∫_{x_j}^{x_{j+1}} k(X̃ − x_j) (X̃ − m_j) dX̃ = (h_j/2) k₁(h_j) − k₂(h_j), m_j the
+    interval's midpoint and h_j its length (by parts). With the integrand taken constant
+    on that interval the memory integral at x_j is off by −w_j times its slope there; for
+    the power law w_j = −n h_j^{2−n}/(2(1−n)(2−n)), which sets the order of the sampled
+    fields at n → 1 (h^{2−n}); the intervals farther ahead leave O(h²).
+
+    Parameters
+    ----------
+    kernel : PowerLaw or PronyKernel
+        Without a batch of exponents or rates.
+    x : array (P,)
+        Increasing sample abscissae of the line.
+
+    Returns
+    -------
+    jax.Array (P − 1,)
+    """
+    h = x[1:] - x[:-1]
+    return 0.5 * h * kernel.first_integral(h) - kernel.second_integral(h)
+
+
+def interval_slopes(x, b):
+    """Slopes of interval values b (P − 1, …) from their neighbours, limited: of the two
+    one-sided differences over the intervals' midpoints the smaller in magnitude, 0 where
+    they differ in sign and on the first and last interval (minmod). Where b jumps (the
+    recovered metric of a solved ridge has kinks at element edges and on the symmetry
+    line) a centred difference would turn the jump into a slope of size jump/h.
+
+    Parameters
+    ----------
+    x : array (P,)
+        Increasing sample abscissae of the line.
+    b : array (P − 1, …)
+        A value per interval [x_m, x_{m+1}].
+
+    Returns
+    -------
+    jax.Array, the shape of b
+    """
+    mid = 0.5 * (x[1:] + x[:-1])
+    step = (mid[1:] - mid[:-1]).reshape((-1,) + (1,) * (jnp.ndim(b) - 1))
+    one_sided = (b[1:] - b[:-1]) / step  # between intervals m and m + 1
+    left, right = one_sided[:-1], one_sided[1:]
+    inner = jnp.where(left * right > 0.0, jnp.sign(left) * jnp.minimum(jnp.abs(left), jnp.abs(right)), 0.0)
+    edge = jnp.zeros_like(b[:1])
+    return jnp.concatenate([edge, inner, edge])
+
+
 def band_line_sums(x, c, b, second_integral):
     """The pairs of the same and of adjacent intervals, exactly, from k₂ = ∫∫ k.
 

@@ -64,10 +64,12 @@ def test_angle_cell_mean_smooths_the_element_edge_spikes(coarse_tip):
     cell = tip.epsilon_polar(sol, N, R[:1], phis, window=2.0, per_window=8, angle_window=math.pi / 24)
     assert cell.angle_window == math.pi / 24 and point.angle_window == 0.0
     # measured (1 refinement): −0.379 (point) and 0.687 (cell) on the axis; at Φ = −2, where
-    # ε is smooth in Φ, the cell mean is the point value to 1.4e-5
+    # ε is smooth in Φ, the cell mean is the point value to 2.1e-3 (1.4e-5 with the memory
+    # integrand constant on every interval: its limited slope after each sample sees the
+    # element edges' kinks as the lines move through the cell)
     assert point.ratio[0, 0] < 0.0
     assert 0.5 < cell.ratio[0, 0] < 0.9
-    assert abs(cell.ratio[0, 1] - point.ratio[0, 1]) < 1e-4
+    assert abs(cell.ratio[0, 1] - point.ratio[0, 1]) < 5e-3
 
 
 def test_epsilon_polar_rejects_points_inside_the_tip_elements(coarse_tip):
@@ -93,6 +95,23 @@ def test_fold_map_line_quadrature():
     angles = np.linspace(-2.9, -0.3, 27)
     r = np.array([tip.fold_map_line_ratio([1e-4], a, THETA, N, 20.0)[0] for a in angles])
     assert np.abs(r - 1.0).max() < 0.03
+
+
+@pytest.mark.parametrize("n", [0.25, 0.75])
+def test_fold_map_line_quadrature_is_second_order_in_the_points(n):
+    """The sampled ε converges like points⁻² at every angle of the profile, n → 1 included:
+    with the memory integrand constant on the interval after each sample, the error there
+    is ∝ h^{2−n} (measured at n = 0.75: 6.9, 4.0, 2.0 % at 240, 480, 960 points, order 0.9)."""
+    from softridge.dissipation import Sampling
+
+    phis = np.linspace(-math.pi, 0.0, 25)[1:-1]
+    points = np.array([240, 480, 960])
+    worst = [max(abs(tip.fold_map_line_ratio([6e-7], a, THETA, n, 20.0, Sampling(8, int(p)))[0] - 1.0)
+                 for a in phis) for p in points]
+    order = -np.polyfit(np.log(points), np.log(worst), 1)[0]
+    # measured: 8.0, 2.0, 0.50 % (order 2.00) at n = 0.25; 3.1, 0.80, 0.27 % (order 1.77) at 0.75
+    assert order > 1.6
+    assert worst[1] < 0.025
 
 
 # ---------------------------------------------------------------------------- tip elements ≪ 1e-6

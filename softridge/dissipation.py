@@ -1024,8 +1024,9 @@ def _fields_on_line(x, C, Cinv, kernel):
 
     The memory integral S^{ij} = ∫_{X̃>X} k(X̃ − X) 𝒢^{ij}′ dX̃ (eq. (28)) takes 𝒢^{ij}′
     constant on each interval, and on the interval right after the sample, where the
-    kernel is singular, linear too (`kernel.adjacent_slope_weights`): the constant alone
-    leaves an error ∝ h^{2−n} there, first order in the points per line at n = 0.75."""
+    kernel is singular, linear too (`kernel.adjacent_slope_weights`, with the limited slope
+    of `kernel.interval_slopes`): the constant alone leaves an error ∝ h^{2−n} there,
+    first order in the points per line at n = 0.75."""
     b = jnp.diff(_components(Cinv), axis=0) / jnp.diff(x)[:, None]  # 𝒢^{ij}′ per interval
     S = kernel.point_weights(x) @ b  # (P, 3)
     S = S.at[:-1].add(adjacent_slope_weights(kernel, x)[:, None] * interval_slopes(x, b))

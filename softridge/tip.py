@@ -158,10 +158,11 @@ class TipPolarSamples:
 
 
 LINES_PER_CALL = 48  # depth lines per dissipation_fields call (memory: a P×P weight matrix per line)
+CELL_LINES_PER_OCTAVE = 32  # depth lines per octave that the points of polar cell means share
 
 
 def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, per_window: int = 16,
-                  angle_window: float = 0.0, cache=None) -> TipPolarSamples:
+                  angle_window: float = 0.0, angle_points: int = 256, cache=None) -> TipPolarSamples:
     """ε sampled on a polar grid about the tip, optionally averaged over a window in ln R and Φ.
 
     Each point (R, Φ) is taken as in `compare_tip` (ε on the line at depth −R sin Φ,
@@ -173,9 +174,13 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
     (midpoint rule in ln R, ``per_window`` points in [R/√window, R·√window]), which
     removes that oscillation and leaves the smooth dependence on R. The same spikes sit
     where a ray crosses an element edge (ε ~ |X − X_edge|^{−n}, integrable: β converges);
-    ``angle_window`` > 0 averages over that width in Φ too (``per_window`` points, midpoint
-    rule; the ratio of the means of ε and eq. (34) there), a polar cell mean that
-    converges where the point values need not.
+    ``angle_window`` > 0 averages over that width in Φ too (``angle_points`` points,
+    midpoint rule; the ratio of the means of ε and eq. (34) there), a polar cell mean that
+    converges where the point values need not. A spike is as narrow as the samples of a
+    line, so the Φ points must be as dense: the cell's points do not each get a line of
+    their own (as point values do) but share lines CELL_LINES_PER_OCTAVE to an octave in
+    depth, between which ε·d^{1+n} (smooth: eq. (34) scales as R^{−(1+n)}) is linear in
+    ln d, and ε on a line is linear between its samples as in `dissipation_fields`.
 
     Parameters
     ----------
@@ -192,10 +197,12 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
     window : float
         Geometric width of the R window (≥ 1; 1: point values).
     per_window : int
-        Points per window (≥ 1), in R and in Φ alike (ignored for a window of 1 in R, 0 in Φ).
+        Points per R window (≥ 1; ignored for a window of 1).
     angle_window : float
         Width of the Φ window in radians (≥ 0; 0: point values in Φ); every Φ ± half of
         it must lie in (−π, 0).
+    angle_points : int
+        Points per Φ window (≥ 1; ignored for a window of 0).
     cache : SolverCache, optional
 
     Returns
@@ -209,7 +216,7 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
     ValueError
         For n out of range, R or Φ not non-empty 1-D arrays in range, a sampled point
         outside [4 tip elements, 0.5 H] or closer to the surface than 1e-12 H, a
-        window < 1, or an angle window < 0 or reaching Φ = 0 or −π.
+        window < 1, an angle window < 0 or reaching Φ = 0 or −π, or point counts < 1.
 
     Example
     -------
@@ -230,12 +237,13 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
             raise ValueError(f"{name} must be a number or a non-empty 1-D array, got shape {v.shape}")
     if not (is_finite_real(window) and window >= 1.0):
         raise ValueError(f"window must be a real number ≥ 1, got {window!r}")
-    if isinstance(per_window, bool) or not isinstance(per_window, numbers.Integral) or per_window < 1:
-        raise ValueError(f"per_window must be an integer ≥ 1, got {per_window!r}")
+    for name, count in (("per_window", per_window), ("angle_points", angle_points)):
+        if isinstance(count, bool) or not isinstance(count, numbers.Integral) or count < 1:
+            raise ValueError(f"{name} must be an integer ≥ 1, got {count!r}")
     if not (is_finite_real(angle_window) and angle_window >= 0.0):
         raise ValueError(f"angle_window must be a real number ≥ 0 (radians), got {angle_window!r}")
     m = 1 if window == 1.0 else int(per_window)
-    q = 1 if angle_window == 0.0 else int(per_window)
+    q = 1 if angle_window == 0.0 else int(angle_points)
     offsets = window ** ((np.arange(m) + 0.5) / m - 0.5)  # midpoint rule in ln R over the window
     Rk = R[:, None] * offsets[None, :]  # (nR, m)
     Phik = Phi[:, None] + angle_window * ((np.arange(q) + 0.5) / q - 0.5)  # (nΦ, q), midpoint rule in Φ
@@ -250,15 +258,11 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
         raise ValueError(f"the sample lines' depth R·|sin Phi| must be ≥ {DEPTH_RANGE[0]:g} H")
     X = Rk[:, :, None, None] * np.cos(Phik)
     flat_d, flat_x = depths.ravel(), X.ravel()
-    eps = np.empty(flat_d.size)
-    # fixed-size chunks of lines: one compilation, bounded memory
-    for start in range(0, flat_d.size, LINES_PER_CALL):
-        d = flat_d[start:start + LINES_PER_CALL]
-        k = d.size
-        padded = np.concatenate([d, np.full(LINES_PER_CALL - k, d[-1])])
-        fields = dissipation_fields(solution, n, depths=padded, sampling=sampling, cache=cache)
-        eps[start:start + k] = [np.interp(x, fields.X[i], fields.dissipation_density[i])
-                                for i, x in enumerate(flat_x[start:start + k])]
+    if q == 1:  # every point on a line of its own
+        lines_X, lines_eps = _lines(solution, n, flat_d, sampling, cache)
+        eps = np.array([np.interp(x, lx, le) for x, lx, le in zip(flat_x, lines_X, lines_eps, strict=True)])
+    else:
+        eps = _between_lines(solution, n, flat_d, flat_x, sampling, cache)
     eps = eps.reshape(depths.shape)
     s, theta = solution.s, solution.theta_s
     ref_k = np.asarray(epsilon_asymptotic(Rk[:, :, None, None], Phik, theta, n, s))
@@ -267,6 +271,39 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
     ratio = np.mean(eps.sum(axis=3) / ref_k.sum(axis=3), axis=1)  # (nR, nΦ)
     ref = np.asarray(epsilon_asymptotic(R[:, None], Phi, theta, n, s))
     return TipPolarSamples(R, Phi, ratio * ref, ref, ratio, n, float(window), float(angle_window))
+
+
+def _lines(solution, n, depths, sampling, cache):
+    """X and ε of full lines at the given depths, in fixed-size chunks of lines (one
+    compilation, bounded memory)."""
+    X, eps = [], []
+    for start in range(0, depths.size, LINES_PER_CALL):
+        d = depths[start:start + LINES_PER_CALL]
+        padded = np.concatenate([d, np.full(LINES_PER_CALL - d.size, d[-1])])
+        fields = dissipation_fields(solution, n, depths=padded, sampling=sampling, cache=cache)
+        X.append(fields.X[:d.size])
+        eps.append(fields.dissipation_density[:d.size])
+    return np.concatenate(X), np.concatenate(eps)
+
+
+def _between_lines(solution, n, depths, X, sampling, cache):
+    """ε at points (X, depth) from lines shared by all of them, CELL_LINES_PER_OCTAVE to an
+    octave in depth: ε·d^{1+n} linear in ln d between the two lines about each point (eq.
+    (34) scales as R^{−(1+n)}, so ε·d^{1+n} depends on the direction from the tip only)."""
+    lo, hi = math.log(depths.min()), math.log(depths.max())
+    k = max(1, math.ceil((hi - lo) / math.log(2.0) * CELL_LINES_PER_OCTAVE))
+    grid = np.exp(np.linspace(lo, hi, k + 1))
+    lines_X, lines_eps = _lines(solution, n, grid, sampling, cache)
+    scaled = lines_eps * grid[:, None] ** (1.0 + n)
+    j = np.clip(np.searchsorted(grid, depths, side="right") - 1, 0, k - 1)
+    span = np.log(grid[j + 1] / grid[j])  # 0 only where every point has one depth
+    t = np.clip(np.divide(np.log(depths / grid[j]), span, out=np.zeros(depths.size), where=span > 0.0), 0.0, 1.0)
+    out = np.zeros(depths.size)
+    for i in np.unique(np.concatenate([j, j + 1])):
+        weight = np.where(j == i, 1.0 - t, 0.0) + np.where(j + 1 == i, t, 0.0)
+        use = weight > 0.0
+        out[use] += weight[use] * np.interp(X[use], lines_X[i], scaled[i])
+    return out / depths ** (1.0 + n)
 
 
 def fold_map_line_ratio(R, Phi, theta_s, n, width, sampling="default") -> np.ndarray:

@@ -13,6 +13,7 @@ from scipy.optimize import curve_fit
 
 import softridge
 from softridge import tip
+from softridge.dissipation import Sampling
 from softridge.resolution import Resolution
 
 S, THETA, PHI, N = 1.0, 120.0, -2.0, 0.5
@@ -64,12 +65,32 @@ def test_angle_cell_mean_smooths_the_element_edge_spikes(coarse_tip):
     cell = tip.epsilon_polar(sol, N, R[:1], phis, window=2.0, per_window=8, angle_window=math.pi / 24)
     assert cell.angle_window == math.pi / 24 and point.angle_window == 0.0
     # measured (1 refinement): −0.379 (point) and 0.687 (cell) on the axis; at Φ = −2, where
-    # ε is smooth in Φ, the cell mean is the point value to 2.1e-3 (1.4e-5 with the memory
-    # integrand constant on every interval: its limited slope after each sample sees the
-    # element edges' kinks as the lines move through the cell)
+    # ε is smooth in Φ, the cell mean is the point value to 1.5e-3 (the cell's points lie
+    # between shared lines, the point's on a line of its own)
     assert point.ratio[0, 0] < 0.0
     assert 0.5 < cell.ratio[0, 0] < 0.9
     assert abs(cell.ratio[0, 1] - point.ratio[0, 1]) < 5e-3
+
+
+@pytest.fixture(scope="module")
+def small_tip():
+    """A 1e-7 tip on rings of 3 refinements (62 777 DOFs), and its smallest resolved R."""
+    res = Resolution("tip1e-07r3", 2, 2.0, 1.5, 16.0, 3, tip_fraction=1e-7)
+    sol = softridge.solve_ridge(S, THETA, resolution=res)
+    return sol, 4.0 * sol.mesh.min_tip_element_size() * math.sqrt(2.0) * 1.0001
+
+
+def test_the_symmetry_line_cell_converges_in_its_points(small_tip):
+    """On the symmetry line, an element edge on every line, ε spikes like |X|^{−n} over a
+    width set by the lines' samples; the cell mean needs Φ points as dense (with 8 × 8
+    points it grew with the points per line: 1.054 at 480, 1.134 at 720)."""
+    sol, R0 = small_tip
+    smp = Sampling(8, 720)
+    cell = [tip.epsilon_polar(sol, 0.75, [R0], [-math.pi / 2], smp, window=2.0, per_window=m,
+                              angle_window=math.pi / 24, angle_points=q).ratio[0, 0] for m, q in ((16, 128), (32, 256))]
+    # measured: 1.0139 with 32 × 256 points (1.0138 with 32 × 1024)
+    assert abs(cell[0] - cell[1]) < 2e-3
+    assert cell[1] == pytest.approx(1.0, abs=0.02)
 
 
 def test_epsilon_polar_rejects_points_inside_the_tip_elements(coarse_tip):
@@ -84,6 +105,8 @@ def test_epsilon_polar_rejects_points_inside_the_tip_elements(coarse_tip):
         tip.epsilon_polar(sol, N, R[:1], [PHI], angle_window=-0.1)
     with pytest.raises(ValueError, match="angle window"):
         tip.epsilon_polar(sol, N, R[:1], [-0.05], angle_window=0.2)
+    with pytest.raises(ValueError, match="angle_points"):
+        tip.epsilon_polar(sol, N, R[:1], [PHI], angle_window=0.1, angle_points=0)
 
 
 def test_fold_map_line_quadrature():
@@ -102,8 +125,6 @@ def test_fold_map_line_quadrature_is_second_order_in_the_points(n):
     """The sampled ε converges like points⁻² at every angle of the profile, n → 1 included:
     with the memory integrand constant on the interval after each sample, the error there
     is ∝ h^{2−n} (measured at n = 0.75: 6.9, 4.0, 2.0 % at 240, 480, 960 points, order 0.9)."""
-    from softridge.dissipation import Sampling
-
     phis = np.linspace(-math.pi, 0.0, 25)[1:-1]
     points = np.array([240, 480, 960])
     worst = [max(abs(tip.fold_map_line_ratio([6e-7], a, THETA, n, 20.0, Sampling(8, int(p)))[0] - 1.0)

@@ -17,8 +17,8 @@ travels towards +X), where eq. (34) puts the maximum.
   errors: the next term of the tip expansion, which decays like R^κ (at a 1e-5 tip, 3 and
   4 refinements gave the same 6.3 %), and the discretisation, set by the elements per
   ring: it needs the small tip and the fine rings together. At 4 refinements the angular
-  cells take twice the default points per line (`angular_sampling`): the quadrature floor
-  falls, and the element-edge spikes, smaller on the finer rings, are still averaged.
+  cells take four times the default points per line (`angular_sampling`): the quadrature
+  floor falls, and the cells' means (below) resolve the element-edge spikes as finely.
 * Estimator: `softridge.tip.epsilon_polar` with a window of one ring ratio (2) in R:
   the point values oscillate log-periodically with the rings (kinks of the recovered
   metric at element edges; ±20 % at 1 refinement); the window mean is smooth. The point
@@ -33,7 +33,9 @@ travels towards +X), where eq. (34) puts the maximum.
   |ratio/mean ratio − 1| (the shape alone). Cell means (the R window and ANGLE_CELL in
   Φ): a ray crosses element edges, where the recovered metric has kinks and the discrete
   ε spikes like |X − X_edge|^{−n} (integrable; worst on the symmetry line Φ = −π/2, an
-  edge on every line); the point values in Φ are kept too.
+  edge on every line). A spike is as narrow as a line's samples, so a cell's midpoint
+  rule takes CELL_POINTS (ln R, Φ) on lines it shares (`epsilon_polar`): with 8 × 8 points
+  the cell means did not converge in the points per line. The point values in Φ are kept too.
 * Quadrature floor: `softridge.tip.fold_map_line_ratio`, the same line quadrature on the
   exact fold map.
 
@@ -61,6 +63,7 @@ RING = 2.0  # the presets' ring ratio: the period of the discrete tip field in R
 R_MAX = 1e-2  # γ_s/G
 TARGETS = {"A": 0.02, "exponent": 0.03, "angular": 0.03}
 ANGLE_CELL = math.pi / 24  # the angular profile's Φ spacing: cells that tile (−π, 0) but their ends
+CELL_POINTS = (32, 256)  # a cell's points in ln R and in Φ: as dense as the element-edge spikes of ε
 
 
 def resolutions(quick: bool):
@@ -83,11 +86,11 @@ def resolutions(quick: bool):
 
 
 def angular_sampling(res):
-    """The line sampling of the angular profile: the default one, twice its points at 4 refinements."""
+    """The line sampling of the angular profile: the default one, four times its points at 4 refinements."""
     from softridge.dissipation import Sampling, get_sampling
 
     default = get_sampling("default")
-    return Sampling(default.lines_per_octave, 2 * default.points) if res.refinements >= 4 else default
+    return Sampling(default.lines_per_octave, 4 * default.points) if res.refinements >= 4 else default
 
 
 def fit_two_term(R, ratio):
@@ -154,7 +157,8 @@ def run_one(label, res, ns, quick) -> dict:
         fit = fit_two_term(R / S, ratio)
         decade = R <= 10.0 * R[0] * 1.0001
         smp = angular_sampling(res)
-        ang = tip.epsilon_polar(sol, n, R[:1], phis, smp, window=RING, per_window=per_window, angle_window=ANGLE_CELL)
+        ang = tip.epsilon_polar(sol, n, R[:1], phis, smp, window=RING, per_window=CELL_POINTS[0],
+                                angle_window=ANGLE_CELL, angle_points=CELL_POINTS[1])
         ang_points = tip.epsilon_polar(sol, n, R[:1], phis, smp, window=RING, per_window=per_window)
         shape = np.asarray(asymptotics.epsilon_angular(phis, n))
         k = int(np.argmax(shape))
@@ -170,7 +174,8 @@ def run_one(label, res, ns, quick) -> dict:
             "exponent_inner_decade_pointwise": slope(R[decade], pts.epsilon[decade, 0]),
             "expected_exponent": -(1.0 + n),
             "angular": {"R_over_ec": float(R[0] / S), "Phi": list(phis), "profile": list(num), "exact": list(exact),
-                        "ratio": list(ang.ratio[0]), "angle_cell": ANGLE_CELL, "points_per_line": smp.points,
+                        "ratio": list(ang.ratio[0]), "angle_cell": ANGLE_CELL, "cell_points": list(CELL_POINTS),
+                        "points_per_line": smp.points,
                         "ratio_points_in_phi": list(ang_points.ratio[0]),
                         "ratio_deviation_max_points_in_phi": float(np.max(np.abs(ang_points.ratio[0] - 1.0))),
                         "fold_map_quadrature_ratio": list(floor),

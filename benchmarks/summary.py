@@ -13,6 +13,16 @@ HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
 
 
+def _cell_points(tipd) -> str:
+    """', m × q points in (ln R, Φ)' of the tip bench's angular cells, where its file records them."""
+    for row in tipd["rows"]:
+        for entry in row.get("n", {}).values():
+            if "cell_points" in entry["angular"]:
+                m, q = entry["angular"]["cell_points"]
+                return f", {m} × {q} points in (ln R, Φ)"
+    return ""
+
+
 def _load(name):
     path = RESULTS / name
     return json.loads(path.read_text()) if path.exists() else None
@@ -248,9 +258,9 @@ def main() -> str:
                   f"({tipd['estimator']}) against R from the smallest resolved R to 1e-2 γ_s/G, fitted by "
                   "A (1 + c R^κ); uncertainty of A: " + tipd["uncertainty"] + ". Targets: |A − 1| ≤ "
                   f"{tg['A']:g}, the innermost decade's exponent within {tg['exponent']:g} of −(1 + n), the "
-                  f"angular profile at the smallest R within {tg['angular']:g} (means over 23 cells of π/24 in Φ: "
-                  "the point values spike where a ray crosses an element edge); the line quadrature alone, on "
-                  "the exact fold map, is the floor.", "",
+                  f"angular profile at the smallest R within {tg['angular']:g} (means over 23 cells of π/24 in Φ "
+                  f"and the R window{_cell_points(tipd)}: the point values spike where a ray crosses an element "
+                  "edge); the line quadrature alone, on the exact fold map, is the floor.", "",
                   "| tip element [γ_s/G] | refinements | DOFs | n | A | exponent (expected) | angular deviation "
                   "| quadrature floor | points per line (angular) |",
                   "|---|---|---|---|---|---|---|---|---|"]

@@ -26,7 +26,10 @@
 #   reference distance R to the tip: numerics (symbols, `softridge.tip.compare_tip`)
 #   and eq. (34) (lines), no adjustable parameter.
 # * **(b)** the angular dependence ε(R, Φ)/max_Φ ε_asym(R, ·) at a few R against
-#   sin Φ sin(nΦ)/max: the numerics approach it as R decreases.
+#   sin Φ sin(nΦ)/max: the numerics approach it as R decreases. Each symbol is the mean
+#   over a polar cell (`softridge.tip.epsilon_polar`): where a ray crosses an element
+#   edge the discrete ε spikes like |X − X_edge|^{−n} (integrable), so point values
+#   scatter while the cell means converge.
 #
 # θ_S = 120°, γ_s/GH = 1; ε in the units of α (eq. (26)), R in units of γ_s/G.
 # The full mode uses the fine resolution (the ridge approaches the fold map slowly).
@@ -83,17 +86,16 @@ if figures.in_notebook():
 
 
 # %% [markdown]
-# Panel (b): one `compare_tip` call per direction Φ gives the angular profile at a few R.
+# Panel (b): `epsilon_polar` gives ε on cells that tile Φ (one Φ spacing wide, one ring
+# ratio of the graded mesh, 2, in R), as the ratio to eq. (34) there.
 
 # %%
 def angular_profile(solution, n: float, R, phis, sampling: str):
-    """ε(R_i, Φ_j) / max_Φ ε_asym(R_i, Φ) (numerics) and the same for eq. (34)."""
-    eps = np.array([softridge.tip.compare_tip(solution, n, R=R, Phi=p, sampling=sampling).epsilon
-                    for p in phis]).T
+    """Cell means of ε(R_i, Φ_j) / max_Φ ε_asym(R_i, Φ) (numerics) and the same for eq. (34)."""
+    cells = softridge.tip.epsilon_polar(solution, n, R, phis, sampling, window=2.0, per_window=32,
+                                        angle_window=float(phis[1] - phis[0]))
     shape = np.asarray(softridge.asymptotics.epsilon_angular(phis, n))
-    peak = np.asarray(softridge.asymptotics.epsilon_asymptotic(R, -2.0, solution.theta_s, n, solution.s))
-    peak = peak / np.asarray(softridge.asymptotics.epsilon_angular(-2.0, n)) * shape.max()
-    return eps / peak[:, None], shape / shape.max()
+    return cells.ratio * (shape / shape.max())[None, :], shape / shape.max()
 
 
 def angular_deviation(numerical, exact) -> np.ndarray:

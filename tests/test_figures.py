@@ -170,6 +170,10 @@ def test_asymptotics_exponent(run):
         tip = r[f"n={n:g}"]
         assert tip["exponent"] == pytest.approx(tip["expected_exponent"], abs=0.12)
         assert 0.65 < tip["ratio_median_fit_range"] < 0.95
+    # panel (b), polar cell means: the profile approaches eq. (34) as R falls (measured RMS
+    # deviation 0.147, 0.093, 0.065 at R = 1e-2, 3e-3, 1e-3; point values: 0.252, 0.218, 0.174)
+    rms = np.array(r["angular"]["rms_deviation"])
+    assert np.all(np.diff(rms) < 0.0) and rms[-1] < 0.1
 
 
 def test_beta_lec_n_matches_linear_theory_at_179_4(run):

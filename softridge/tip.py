@@ -56,6 +56,10 @@ class TipComparison:
 def compare_tip(solution, n, R=None, Phi: float = -2.0, sampling="default", cache=None) -> TipComparison:
     """Compare the numerical dissipation density with eq. (34).
 
+    Point values along one direction Φ. Where a ray crosses an element edge the discrete
+    ε spikes (integrable); for an angular profile, or the limit R → 0, take the means
+    over polar cells of `epsilon_polar` instead.
+
     Parameters
     ----------
     solution : RidgeSolution

@@ -35,7 +35,9 @@ travels towards +X), where eq. (34) puts the maximum.
   ε spikes like |X − X_edge|^{−n} (integrable; worst on the symmetry line Φ = −π/2, an
   edge on every line). A spike is as narrow as a line's samples, so a cell's midpoint
   rule takes CELL_POINTS (ln R, Φ) on lines it shares (`epsilon_polar`): with 8 × 8 points
-  the cell means did not converge in the points per line. The point values in Φ are kept too.
+  the cell means did not converge in the points per line, and with fewer points in ln R
+  than four per shared depth line the midpoint rule aliases with the lines (the cell next
+  to the surface moved by 2 % with their placement). The point values in Φ are kept too.
 * Quadrature floor: `softridge.tip.fold_map_line_ratio`, the same line quadrature on the
   exact fold map.
 
@@ -63,7 +65,7 @@ RING = 2.0  # the presets' ring ratio: the period of the discrete tip field in R
 R_MAX = 1e-2  # γ_s/G
 TARGETS = {"A": 0.02, "exponent": 0.03, "angular": 0.03}
 ANGLE_CELL = math.pi / 24  # the angular profile's Φ spacing: cells that tile (−π, 0) but their ends
-CELL_POINTS = (32, 256)  # a cell's points in ln R and in Φ: as dense as the element-edge spikes of ε
+CELL_POINTS = (128, 256)  # a cell's points in ln R and in Φ: as dense as the element-edge spikes of ε
 
 
 def resolutions(quick: bool):

@@ -92,7 +92,7 @@ if figures.in_notebook():
 # %%
 def angular_profile(solution, n: float, R, phis, sampling: str):
     """Cell means of ε(R_i, Φ_j) / max_Φ ε_asym(R_i, Φ) (numerics) and the same for eq. (34)."""
-    cells = softridge.tip.epsilon_polar(solution, n, R, phis, sampling, window=2.0, per_window=32,
+    cells = softridge.tip.epsilon_polar(solution, n, R, phis, sampling, window=2.0, per_window=128,
                                         angle_window=float(phis[1] - phis[0]))
     shape = np.asarray(softridge.asymptotics.epsilon_angular(phis, n))
     return cells.ratio * (shape / shape.max())[None, :], shape / shape.max()

@@ -201,7 +201,8 @@ def epsilon_polar(solution, n, R, Phi, sampling="default", window: float = 1.0, 
     window : float
         Geometric width of the R window (≥ 1; 1: point values).
     per_window : int
-        Points per R window (≥ 1; ignored for a window of 1).
+        Points per R window (≥ 1; ignored for a window of 1). For cell means take several
+        per shared depth line (e.g. 128 for a window of 2): fewer alias with the lines.
     angle_window : float
         Width of the Φ window in radians (≥ 0; 0: point values in Φ); every Φ ± half of
         it must lie in (−π, 0).

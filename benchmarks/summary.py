@@ -293,13 +293,19 @@ def main() -> str:
         f = grad["fit"]
         lines += ["", f"Fit of n and I_m to the {f['points']}-point synthetic set ({grad['resolution']} resolution): "
                   f"n = {f['n']:.4f} ± {f['n_err']:.4f}, I_m = {f['I_m']:.3f} ± {f['I_m_err']:.3f} (true 0.3, 10), "
-                  f"{f['evaluations']} evaluations, {f['cold_solves']} cold + {f['warm_solves']} warm solves, "
-                  f"{f['wall_time_s']:.0f} s"
+                  + (f"started from the coarse mesh's fit ({f['start']['evaluations']} evaluations, "
+                     f"{f['start']['wall_time_s']:.1f} s), then " if f.get("start") else "")
+                  + f"{f['evaluations']} evaluations, {f['cold_solves']} cold + {f['warm_solves']} warm solves, "
+                  f"{f['wall_time_s']:.1f} s"
                   + (f" on {f['workers']} threads ({f['wall_time_one_thread_s']:.0f} s on one, "
                      f"{f['wall_time_first_fit_one_thread_s']:.0f} s on one in the process's first fit, which "
                      f"compiles; estimates within {f['max_rel_difference_to_one_thread']:.0e} relative)"
                      if "workers" in f else "")
-                  + ". Target ratio ≤ 1.5.", ""]
+                  + (f"; at the resolution alone (no coarse start) {f['without_start']['evaluations']} evaluations, "
+                     f"{f['without_start']['cold_solves']} cold + {f['without_start']['warm_solves']} warm solves, "
+                     f"{f['without_start']['wall_time_s']:.1f} s, estimates within "
+                     f"{f['without_start']['max_rel_difference']:.0e} relative" if "without_start" in f else "")
+                  + ". Target ratio ≤ 1.5; the fit ≤ 30 s.", ""]
     lin = _load("linear.json")
     if lin:
         sr_, q = lin["softridge"], lin.get("scipy_quad", {})

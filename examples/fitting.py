@@ -17,7 +17,10 @@
 # `softridge.fit_beta` fits the Chasset–Thirion exponent n (eq. (23)) and the Gent
 # extensibility I_m (eq. (36)) to β measured against the layer thickness, with β from
 # the large-deformation solver (eq. (29)) and exact Jacobians by implicit
-# differentiation (Levenberg–Marquardt).
+# differentiation (SciPy's trust-region least squares). From a far start the fit first
+# converges on the coarse mesh, then finishes on the default one from there
+# (`start_resolution`): the estimates are the default mesh's, and `result.start` holds
+# the coarse ones.
 #
 # The data file here, `examples/data/synthetic_beta_gent.csv`, is **synthetic** — made by
 # softridge itself (`examples/make_synthetic_data.py`: Gent, n = 0.3, I_m = 10,

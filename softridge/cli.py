@@ -69,6 +69,8 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("--n0", type=float, default=0.5, help="starting n")
     f.add_argument("--Im0", type=float, default=None, help="starting (or fixed) I_m; implies the Gent model")
     f.add_argument("--resolution", choices=RESOLUTIONS, default="default")
+    f.add_argument("--start-resolution", choices=(*RESOLUTIONS, "none"), default="coarse",
+                   help="converge on this cheaper mesh first, then finish at --resolution (none: one stage)")
     f.add_argument("--method", choices=("trf", "dogbox"), default="trf", help="SciPy least_squares trust region")
     f.add_argument("--loss", choices=("linear", "soft_l1", "huber", "cauchy", "arctan"), default="linear",
                    help="robust loss of the residuals (default: plain least squares)")
@@ -158,13 +160,19 @@ def _fit(args) -> int:
     if args.out is not None:
         _writable_folder(args.out)  # before the fit, not after it
     _setup()
+    start = None if args.start_resolution == "none" else args.start_resolution
     res = fit_beta(data, fit=names, theta_s=args.theta, n=args.n0, I_m=args.Im0, resolution=args.resolution,
-                   method=args.method, loss=args.loss, progress=True, workers=args.workers)
+                   start_resolution=start, method=args.method, loss=args.loss, progress=True, workers=args.workers)
     e, err = res.estimates, res.standard_errors
     for k in res.fitted:
         print(f"{k:10s} = {e[k]:.6g} ± {err[k]:.2g}")
-    print(f"loss = {res.loss:.6g}; {res.evaluations} evaluations ({res.cold_solves} cold, {res.warm_solves} warm "
-          f"solves) in {res.wall_time:.1f} s; {'converged' if res.converged else 'NOT converged'}")
+    if res.start is not None:
+        first = res.start
+        print(f"from the {first.resolution} fit ({first.evaluations} evaluations, {first.wall_time:.1f} s): "
+              + ", ".join(f"{k} = {first.estimates[k]:.6g}" for k in res.fitted))
+    print(f"loss = {res.loss:.6g}; {res.evaluations} evaluations at {res.resolution} ({res.cold_solves} cold, "
+          f"{res.warm_solves} warm solves); {res.wall_time:.1f} s in all; "
+          f"{'converged' if res.converged else 'NOT converged'}")
     summary = res.summary()
     if args.out is not None:
         from .plotting import plot_fit

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import dataclasses
+import functools
 import math
 import numbers
 import os
@@ -38,7 +39,7 @@ from .dissipation import beta_from_displacement, line_sampling, sampling_for
 from .errors import SolverError
 from .frozen import FrozenDict, freeze
 from .materials import Material, as_material
-from .resolution import get_resolution, mesh_key
+from .resolution import RESOLUTIONS, get_resolution, mesh_key
 from .ridge import solution_for
 from .scene import S_RANGE, Scene, check_s, check_theta
 from .sensitivity import beta_value_and_gradient
@@ -47,6 +48,9 @@ from .solver_cache import resolve_cache
 LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
 METHODS = ("trf", "dogbox")
 N_BOUNDS = (1e-4, 1.0 - 1e-4)  # n strictly inside (0, 1)
+# the start stage's tolerance: its estimates only start the fit at `resolution`, and the mesh
+# moves them by far more than this (coarse against default: 1–1.5 %)
+START_TOL = 1e-3
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,7 +71,11 @@ class FitResult:
     evaluations, jacobians : int
         Model evaluations (each: every data point) and Jacobians.
     cold_solves, warm_solves : int
-        Static solves from rest and warm re-solves the fit caused.
+        Static solves from rest and warm re-solves the fit caused (at ``resolution``).
+    start : FitResult or None
+        The fit on ``start_resolution`` whose estimates started this one (its own
+        counts and estimates: their difference from these is the mesh's share of the
+        estimates); ``wall_time`` includes it.
     status, message : int, str
         SciPy's `least_squares` status and message; ``converged`` = status > 0.
     """
@@ -96,6 +104,7 @@ class FitResult:
     material: Material
     resolution: str
     robust_loss: str = "linear"
+    start: FitResult | None = None  # the fit on the cheaper start_resolution it continued from
 
     @property
     def model(self) -> str:
@@ -124,6 +133,10 @@ class FitResult:
             "model": self.model,
             "resolution": self.resolution,
             "robust_loss": self.robust_loss,
+            "start": None if self.start is None else {
+                **{k: self.start.estimates[k] for k in self.fitted}, "resolution": self.start.resolution,
+                "evaluations": self.start.evaluations, "cold_solves": self.start.cold_solves,
+                "warm_solves": self.start.warm_solves, "wall_time_s": self.start.wall_time},
         }
 
     def curve(self, s, cache=None, workers=None) -> np.ndarray:
@@ -271,9 +284,10 @@ class _Model:
     """A·β at the data points and its exact Jacobian in the free parameters, counting
     the solves it causes. Free coordinates: n as it is; positive parameters in log."""
 
-    def __init__(self, s, theta, material, fit, start, resolution, sampling, cache, workers=1):
+    def __init__(self, s, theta, material, fit, start, resolution, sampling, cache, workers=1, guesses=None):
         self.s, self.theta, self.material, self.fit = s, theta, material, fit
         self.start, self.res, self.smp, self.cache = start, resolution, sampling, cache
+        self.guesses = guesses  # the resolution whose cached solution of a scene starts its cold solve
         self.counts = {"cold": 0, "warm": 0, "cached": 0}
         # the thicknesses in order, dealt to the workers in turn: each walks its chain in order
         # of s, so that a cold solve starts from the chain's previous (thicker) point; the
@@ -344,7 +358,10 @@ class _Model:
                 break
             i = same[0]
             scene = Scene(float(self.s[i]), self.theta, material)
-            sol, how = solution_for(scene, self.res, self.cache, neighbour=neighbour)
+            # a cold solve starts from the start stage's solution of this very scene, else from
+            # the chain's previous (thicker) point
+            guess = None if self.guesses is None else self.cache.get("solution", (scene, self.guesses))
+            sol, how = solution_for(scene, self.res, self.cache, neighbour=guess or neighbour)
             neighbour = sol
             counts[how] += 1
             ls = self.cache.get("sampling", (mesh_key(scene, self.res), self.smp),
@@ -372,6 +389,7 @@ def fit_beta(
     I_m: float | None = None,
     amplitude: float = 1.0,
     resolution: str = "default",
+    start_resolution: str | None = "coarse",
     max_iterations: int = 40,
     tol: float = 1e-6,
     loss: str = "linear",
@@ -398,10 +416,17 @@ def fit_beta(
         Conveniences that build the material (I_m: start or fixed value, default 10).
     n, amplitude : float
         Starting (or fixed) values.
-    resolution : str
-        Mesh preset of the static solves.
+    resolution : str or Resolution
+        Mesh preset of the static solves: the estimates are the optimum of this model.
+    start_resolution : str or Resolution, optional
+        A cheaper mesh on which the fit first converges from the starting values; the
+        fit at ``resolution`` then starts from its estimates (grid sequencing: the long
+        way from a far start costs coarse solves, the last few steps fine ones). None,
+        or the same as ``resolution``, fits at ``resolution`` alone. Where a point cannot
+        be solved on the cheaper mesh (or at its estimates), the fit at ``resolution``
+        starts from the given values instead. ``FitResult.start`` holds the first fit.
     max_iterations : int
-        The most model evaluations per free parameter (SciPy's ``max_nfev`` = this × (k + 1)).
+        The most model evaluations per free parameter (per stage) (SciPy's ``max_nfev`` = this × (k + 1)).
     tol : float
         Relative tolerance on the loss and on the parameters (``ftol``, ``xtol``).
     loss : {"linear", "soft_l1", "huber", "cauchy", "arctan"}
@@ -435,8 +460,6 @@ def fit_beta(
     >>> fit = fit_beta(load_beta_data("examples/data/synthetic_beta_gent.csv"))   # doctest: +SKIP
     >>> fit.estimates["n"], fit.standard_errors["n"], fit.correlation              # doctest: +SKIP
     """
-    from scipy.optimize import least_squares
-
     t_start = time.perf_counter()
     s, beta_data, sigma, data_theta = _data_arrays(data)
     if isinstance(fit, str):
@@ -480,7 +503,11 @@ def fit_beta(
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     workers = _workers(workers)
     res = get_resolution(resolution)
-    smp = sampling_for(res)
+    try:
+        start_res = None if start_resolution is None else get_resolution(start_resolution)
+    except ValueError:
+        raise ValueError(f"start_resolution must be None or one of {RESOLUTIONS} (or a Resolution), "
+                         f"got {start_resolution!r}") from None
     if s.ndim != 1 or s.size == 0 or s.shape != beta_data.shape:
         raise ValueError("data: s and beta must be 1-D arrays of the same, non-zero length")
     bad = ~(np.isfinite(s) & (s >= S_RANGE[0]) & (s <= S_RANGE[1]))
@@ -502,8 +529,33 @@ def fit_beta(
         raise ValueError(f"fit: {len(fit)} parameters from {s.size} data points is underdetermined")
 
     cache = resolve_cache(cache)
-    start = _parameters(n, mat, amplitude)
-    m = _Model(s, theta, mat, fit, start, res, smp, cache, workers)
+    stage = functools.partial(_fit_stage, s=s, beta_data=beta_data, sigma=sigma, theta=theta, fit=fit, cache=cache,
+                              workers=workers, max_iterations=max_iterations, loss=loss, f_scale=f_scale,
+                              method=method, progress=progress, tol=tol)
+    first = result = None
+    if start_res is not None and start_res != res:
+        # grid sequencing: the far-start steps on the cheaper mesh, the last few at `resolution`
+        # from its estimates (the optimum is that of `resolution`; the start only saves steps)
+        try:
+            first = stage(mat, _parameters(n, mat, amplitude), start_res, tol=max(tol, START_TOL))
+            result = stage(first.material, dict(first.estimates), res, guesses=start_res)
+        except SolverError:
+            # a point the cheaper mesh cannot solve at the starting values, or one `resolution`
+            # cannot solve at the start's estimates: the fit from the given values alone
+            first = None
+    if result is None:
+        result = stage(mat, _parameters(n, mat, amplitude), res)
+    return dataclasses.replace(result, start=first, wall_time=time.perf_counter() - t_start)
+
+
+def _fit_stage(material, start, res, *, s, beta_data, sigma, theta, fit, cache, workers, max_iterations, tol,
+               loss, f_scale, method, progress, guesses=None) -> FitResult:
+    """One least-squares fit at one resolution from the parameters ``start`` (by name);
+    cold solves start from the solutions at resolution ``guesses`` where the cache has them."""
+    from scipy.optimize import least_squares
+
+    t_start = time.perf_counter()
+    m = _Model(s, theta, material, fit, start, res, sampling_for(res), cache, workers, guesses)
     history, counts = [], {"evaluations": 0, "jacobians": 0}
     memo = {}
 
@@ -527,7 +579,7 @@ def fit_beta(
             memo[key] = (r, dr, values)
             history.append(0.5 * float(r @ r))
             _report(progress, {"evaluation": counts["evaluations"], "loss": history[-1],
-                               **{k: v for k, v in m.physical(x).items() if k in fit}})
+                               **{k: v for k, v in m.physical(x).items() if k in fit}}, res.name)
         return memo[key][0]
 
     def jac(x):
@@ -553,9 +605,8 @@ def fit_beta(
     cov = cov_free * np.outer(dphys, dphys)
     se = np.sqrt(np.where(np.diag(cov) >= 0, np.diag(cov), np.nan))
     corr = cov / np.outer(se, se)
-    estimates = {k: v for k, v in p.items()}
     return FitResult(
-        estimates=freeze(estimates),
+        estimates=freeze(dict(p)),
         standard_errors=freeze({k: float(se[i]) for i, k in enumerate(fit)}),
         covariance=cov,
         correlation=corr,
@@ -582,9 +633,9 @@ def fit_beta(
     )
 
 
-def _report(progress, row: dict) -> None:
+def _report(progress, row: dict, resolution: str) -> None:
     if callable(progress):
-        progress(row)
+        progress(row | {"resolution": resolution})
     elif progress:
         items = "  ".join(f"{k}={v:.6g}" for k, v in row.items() if k != "evaluation")
-        print(f"fit evaluation {row['evaluation']:3d}  {items}", file=sys.stderr, flush=True)
+        print(f"fit evaluation {row['evaluation']:3d} ({resolution})  {items}", file=sys.stderr, flush=True)

@@ -347,7 +347,8 @@ def test_compare_tip(sol, which, value, Phi):
 
 
 FIT_BASE = {"data": ([2.0, 4.0, 8.0], [0.3, 0.35, 0.4]), "fit": ("n",), "theta_s": 120.0, "material": None,
-            "model": None, "n": 0.5, "I_m": None, "amplitude": 1.0, "resolution": "coarse", "max_iterations": 5,
+            "model": None, "n": 0.5, "I_m": None, "amplitude": 1.0, "resolution": "coarse",
+            "start_resolution": "coarse", "max_iterations": 5,
             "tol": 1e-6, "loss": "linear", "f_scale": 1.0, "method": "trf", "cache": None}
 
 

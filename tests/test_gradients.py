@@ -172,6 +172,29 @@ def test_a_fit_on_two_threads_agrees_with_one(synthetic, two_thread_fit):
     np.testing.assert_allclose(two.beta_fit, one.beta_fit, rtol=1e-10)  # measured 7e-14
 
 
+def test_a_fit_started_on_a_cheaper_mesh_reaches_the_same_optimum(synthetic, two_thread_fit):
+    """Grid sequencing: converged first on the base mesh alone (no refinement; the coarse
+    preset's name, so its sampling), the coarse fit from there finds the optimum the coarse
+    fit from the far start finds, in fewer coarse evaluations."""
+    from softridge.resolution import Resolution
+
+    base = Resolution("coarse", 2, 2.0, 1.5, 16.0, 0)
+    staged = softridge.fit_beta(synthetic, **FIT, start_resolution=base, workers=2)
+    direct = two_thread_fit
+    assert direct.start is None  # start_resolution "coarse" is the resolution itself: one stage
+    first = staged.start
+    assert first is not None and first.converged and first.resolution == "coarse"
+    assert staged.converged and staged.resolution == "coarse" and staged.material.I_m == staged.estimates["I_m"]
+    # measured: the base mesh's estimates 0.96 % (n) and 4.9 % (I_m) off the coarse ones; the
+    # coarse fit from there agrees with the direct one to 7e-10 and 2.9e-8 (the fit's tol 1e-6)
+    for name in ("n", "I_m"):
+        assert first.estimates[name] != pytest.approx(direct.estimates[name], rel=1e-3), name
+        assert staged.estimates[name] == pytest.approx(direct.estimates[name], rel=1e-6), name
+    assert staged.evaluations < direct.evaluations  # measured: 4 against 8
+    assert staged.wall_time >= first.wall_time
+    assert staged.summary()["start"]["evaluations"] == first.evaluations
+
+
 def test_a_failed_thread_stops_the_others(monkeypatch):
     """A point that cannot be solved ends the evaluation: the other thread finishes the point
     it is at and starts no other (thread 1 takes s = 1 and 3, thread 2 s = 2 and 4)."""

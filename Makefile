@@ -3,10 +3,16 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
+# pip byte-compiles what it installs one file at a time (32 of 48 s here); compileall does
+# the same on every core afterwards, so that no process pays it at import
+# (PYTHONDONTWRITEBYTECODE=1 environments never write it then)
+COMPILE = $(BIN)/python -m compileall -q -j 0 "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" >/dev/null || true
+
 $(BIN)/softridge: pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/pip install --quiet --no-compile -e '.[dev]'
+	$(COMPILE)
 	touch $@
 
 .PHONY: run test bench
@@ -53,5 +59,5 @@ bench: $(BIN)/softridge
 .PHONY: docs
 docs: $(BIN)/softridge
 	$(BIN)/python -c 'import sphinx, myst_nb, pydata_sphinx_theme, mathjax, ipykernel, jupytext' 2>/dev/null \
-		|| $(BIN)/pip install --quiet -e '.[docs]'
+		|| { $(BIN)/pip install --quiet --no-compile -e '.[docs]' && $(COMPILE); }
 	$(BIN)/python -m sphinx -E -W --keep-going -b html docs docs/_build/html

@@ -195,6 +195,31 @@ def test_a_fit_started_on_a_cheaper_mesh_reaches_the_same_optimum(synthetic, two
     assert staged.summary()["start"]["evaluations"] == first.evaluations
 
 
+def test_a_start_mesh_that_cannot_solve_leaves_the_fit_at_its_resolution(monkeypatch):
+    """A point the cheaper start mesh refuses: the fit runs at its resolution from the
+    given values alone (no start recorded), as with start_resolution=None."""
+    from softridge.resolution import Resolution
+
+    fit_module = importlib.import_module("softridge.fit")
+    base = Resolution("coarse", 2, 2.0, 1.5, 16.0, 0)
+    asked = []
+
+    def refuse_base(scene, res, *args, **kwargs):
+        asked.append(res.refinements)
+        if res == base:
+            raise SolverError("stand-in refusal on the start mesh", {"scene": scene})
+        return solution_for(scene, res, *args, **kwargs)
+
+    monkeypatch.setattr(fit_module, "solution_for", refuse_base)
+    data = (np.array([1.0, 1.4]), np.array([0.12, 0.1]))
+    kw = dict(fit=("n",), theta_s=120.0, model="neo-hookean", resolution="coarse", workers=1)
+    res = softridge.fit_beta(data, **kw, start_resolution=base, cache=softridge.SolverCache())
+    alone = softridge.fit_beta(data, **kw, start_resolution=None, cache=softridge.SolverCache())
+    assert asked[0] == 0 and set(asked[1:]) == {1}  # refused at the first point, then coarse only
+    assert res.start is None and res.converged and res.summary()["start"] is None
+    assert res.estimates["n"] == alone.estimates["n"] and res.evaluations == alone.evaluations
+
+
 def test_a_failed_thread_stops_the_others(monkeypatch):
     """A point that cannot be solved ends the evaluation: the other thread finishes the point
     it is at and starts no other (thread 1 takes s = 1 and 3, thread 2 s = 2 and 4)."""

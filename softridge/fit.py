@@ -12,8 +12,10 @@ Cost: each data point is solved cold once, started from the solution of the next
 point of its chain (the points in order of s, dealt to ``workers`` threads in turn, which
 solve side by side); later evaluations change the material only,
 which keeps the point's mesh, so they are warm Newton re-solves of a few iterations
-(`ridge.solution_for`); a change of n or A needs no solve at all. The fit counts what it
-did and reports it.
+(`ridge.solution_for`); a change of n or A needs no solve at all. From a far start the
+fit first converges on a cheaper mesh (``start_resolution``, default "coarse") and
+finishes at ``resolution`` from its estimates, each cold solve there started from the
+cheaper mesh's solution of the same scene. The fit counts what it did and reports it.
 
 Standard errors, covariance and correlation come from the Gauss–Newton matrix JᵀJ at
 the optimum, scaled by the residual variance when no σ are given.
@@ -426,7 +428,8 @@ def fit_beta(
         be solved on the cheaper mesh (or at its estimates), the fit at ``resolution``
         starts from the given values instead. ``FitResult.start`` holds the first fit.
     max_iterations : int
-        The most model evaluations per free parameter (per stage) (SciPy's ``max_nfev`` = this × (k + 1)).
+        The most model evaluations per free parameter and stage (SciPy's ``max_nfev`` =
+        this × (k + 1)).
     tol : float
         Relative tolerance on the loss and on the parameters (``ftol``, ``xtol``).
     loss : {"linear", "soft_l1", "huber", "cauchy", "arctan"}
@@ -434,7 +437,8 @@ def fit_beta(
     method : {"trf", "dogbox"}
         Trust-region variant (both take the bounds).
     progress : bool or callable
-        True prints one line per evaluation to stderr; a callable receives a dict.
+        True prints one line per evaluation to stderr; a callable receives a dict (the
+        evaluation's number, loss, fitted values and the stage's resolution).
     cache : SolverCache, optional
         Where the solutions of the data points are kept (a second fit reuses them).
     workers : int, optional

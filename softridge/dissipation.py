@@ -806,6 +806,9 @@ def _span(ls: LineSampling) -> float:
     return span_for(np.concatenate([-X[:, :0:-1], X], axis=1))
 
 
+RATE_RANGE = (1.2, 4.0)  # the ratios r = Δ₁/Δ₀ taken as geometric by _tip_extrapolation
+
+
 def _tip_extrapolation(B):
     """β as the first tip depth d₀ → 0, and the uncertainty of that limit.
 
@@ -813,18 +816,25 @@ def _tip_extrapolation(B):
     power of d₀ (the tip field approaches the fold map slowly); B[i] uses d₀·2^i. With
     Δ_i = B[i] − B[i+1] and r = Δ₁/Δ₀ = 2^p, the limit is B[0] + Δ₀/(r − 1) (Richardson
     with the observed rate). Its uncertainty is the change of that limit when it is
-    formed one octave deeper. When the differences are not geometric (r outside
-    [1.2, 4], e.g. at round-off level) B[0] is kept and |Δ₀| is the uncertainty.
+    formed one octave deeper; where the rate is not seen again one octave deeper, the
+    whole correction Δ₀/(r − 1). When the differences are not geometric (r outside
+    RATE_RANGE) B[0] is kept: after differences that shrink faster than 4× per octave
+    (e.g. round-off) the rest is below |Δ₀|; after ones that do not shrink (d₀ still
+    outside the self-similar tip region: thin layers, sharp angles at n → 1) it is
+    bounded by the slowest accepted rate, |Δ₀|/(r_min − 1).
     """
+    r_min, r_max = RATE_RANGE
     d0, d1, d2 = B[0] - B[1], B[1] - B[2], B[2] - B[3]
     safe = lambda x: jnp.where(jnp.abs(x) > 0.0, x, 1.0)  # noqa: E731
     r0, r1 = d1 / safe(d0), d2 / safe(d1)
-    ok0 = (r0 >= 1.2) & (r0 <= 4.0) & (jnp.abs(d0) > 0.0)
-    ok1 = (r1 >= 1.2) & (r1 <= 4.0) & (jnp.abs(d1) > 0.0)
-    limit0 = B[0] + d0 / jnp.where(ok0, r0 - 1.0, 1.0)
+    ok0 = (r0 >= r_min) & (r0 <= r_max) & (jnp.abs(d0) > 0.0)
+    ok1 = (r1 >= r_min) & (r1 <= r_max) & (jnp.abs(d1) > 0.0)
+    correction0 = d0 / jnp.where(ok0, r0 - 1.0, 1.0)
+    limit0 = B[0] + correction0
     limit1 = B[1] + d1 / jnp.where(ok1, r1 - 1.0, 1.0)
     beta = jnp.where(ok0, limit0, B[0])
-    error = jnp.where(ok0 & ok1, jnp.abs(limit0 - limit1), jnp.abs(d0))
+    fallback = jnp.where(r0 > r_max, jnp.abs(d0), jnp.abs(d0) / (r_min - 1.0))
+    error = jnp.where(ok0, jnp.where(ok1, jnp.abs(limit0 - limit1), jnp.abs(correction0)), fallback)
     return beta, error
 
 

@@ -230,6 +230,30 @@ def test_tip_extrapolation_recovers_a_power_law_limit():
     assert float(beta) == 1.0 and float(err) == 0.0
 
 
+def test_tip_extrapolation_is_uncertain_where_the_rate_is_not_seen():
+    """Differences that do not shrink (d₀ outside the self-similar tip region) keep B[0]
+    with the tail of the slowest accepted rate; a rate not seen one octave deeper leaves
+    the whole Richardson correction uncertain; fast decay (round-off) leaves |Δ₀|."""
+    import jax.numpy as jnp
+
+    from softridge.dissipation import RATE_RANGE, _tip_extrapolation
+
+    r_min, r_max = RATE_RANGE
+    # differences that shrink by only 1.05 per octave towards the tip (r₀ = 1.05)
+    B = 2.0 - 0.01 * np.cumsum(1.05 ** -np.arange(4))[::-1] + 0.01
+    beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B)))
+    d0 = B[0] - B[1]
+    assert beta == B[0] and err == pytest.approx(abs(d0) / (r_min - 1.0), rel=1e-12)
+    # geometric at r = 1.5 over the first octave only (then r₁ = 0.2)
+    B = np.array([1.0, 0.9, 0.75, 0.72])
+    beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B)))
+    assert beta == pytest.approx(1.0 + 0.1 / 0.5) and err == pytest.approx(0.1 / 0.5)
+    # decay by 10 per octave: B[0] kept, |Δ₀| its uncertainty
+    B = np.array([1.0, 1.0 - 1e-9, 1.0 - 1.1e-8, 1.0 - 1.11e-7])
+    beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B)))
+    assert r_max < 10.0 and beta == 1.0 and err == pytest.approx(1e-9, rel=1e-6)
+
+
 def test_compare_tip_on_a_solved_ridge(solve):
     """Numerical ε near the tip follows eq. (epsilonasymptotic) over R = 1e-3 … 1e-2 γ_s/G:
     the ratio is O(1) and approaches 1 towards the tip (the ridge nears the fold map), the

@@ -90,3 +90,23 @@ def test_formulations_agree_at_s_1(solve):
     paper = softridge.solve_ridge(1.0, 120.0, NeoHookean(formulation="paper"), resolution="default")
     assert abs(iso.ridge_height - paper.ridge_height) <= iso.error_estimate + paper.error_estimate
     assert jnp.isfinite(iso.pressure).all()
+
+
+def test_beta_error_estimate_covers_a_finer_tip_on_a_thin_layer(solve):
+    """s = 100, 82.8°, default: thin layers stop their tip grading at TIP_SIZE_CAP, so at
+    n = 0.75 the first sample line lies outside the self-similar tip region and β still
+    moves when the tip elements shrink 8× — by more than the tip part used to say. The
+    estimate covers that move; h_r does not see the tip."""
+    from softridge.resolution import TIP_SIZE_CAP, Resolution, get_resolution
+
+    sol = solve(100.0, 82.8, resolution="default")
+    p = get_resolution("default")
+    finer = Resolution("default", p.elements_per_arm, p.ring_ratio, p.column_growth, p.width_factor, p.refinements,
+                       tip_fraction=TIP_SIZE_CAP / 8 / 100.0)
+    ref = solve(100.0, 82.8, resolution=finer)
+    ns = (0.5, 0.75)
+    b, b_ref = (softridge.beta(x.scene, ns, solution=x) for x in (sol, ref))
+    moved = np.abs(np.array(b.beta) - b_ref.beta)
+    assert np.all(moved <= np.array(b.error_estimate))  # measured: 4.7e-4 ≤ 5.4e-3, 0.075 ≤ 0.19
+    assert moved[1] > 0.01 * b.beta[1]  # measured: 1.9 % (the move is real, not round-off)
+    assert sol.ridge_height == pytest.approx(ref.ridge_height, abs=1e-6)  # measured: < 5e-7

@@ -1,7 +1,7 @@
 """Resolution presets, and the mesh a scene needs from its own length scales.
 
 Length scales (units of H): the elastocapillary length s = γ_s/(GH) and the layer
-thickness 1 set the tip grading (the smallest element sits below 1e-4·min(s, 1));
+thickness 1 set the tip grading (the smallest element is 1e-4·min(s, 10) at the presets);
 the ridge width ℓ ≈ max(1, (s/3)^{1/4}) (γ/γ_s ∨ 1) sets how far the ridge
 reaches horizontally, hence the column widths and the domain width W.
 """
@@ -40,7 +40,8 @@ class Resolution:
     refinements : int
         Red refinements after the base level (≥ 1 gives the error estimate).
     tip_fraction : float
-        Smallest final tip element / min(s, 1), in (0, 1).
+        Smallest final tip element / min(s, TIP_GRADING_S_MAX), in (0, 1): the one knob
+        that refines the tip of every scene, thin layers included.
 
     Raises
     ------
@@ -60,7 +61,7 @@ class Resolution:
     column_growth: float  # width ratio of successive columns beyond X = 1
     width_factor: float  # W = width_factor · ℓ
     refinements: int  # red refinements after the base level (≥ 1: error estimate)
-    tip_fraction: float = 1e-4  # smallest element at the tip / min(s, 1), final level
+    tip_fraction: float = 1e-4  # smallest element at the tip / min(s, TIP_GRADING_S_MAX), final level
 
     def __post_init__(self):
         if not isinstance(self.name, str):
@@ -84,7 +85,7 @@ PRESETS = MappingProxyType({
     "fine": Resolution("fine", 2, 2.0, 1.5, 16.0, 3),
 })
 RESOLUTIONS = tuple(PRESETS)
-TIP_SIZE_CAP = 1e-3  # largest final tip element, units of H (thin layers)
+TIP_GRADING_S_MAX = 10.0  # layers with a larger s grade their tip as s = 10 does
 
 
 def get_resolution(resolution) -> Resolution:
@@ -142,10 +143,11 @@ def tip_element_size(scene: Scene, res: Resolution) -> float:
     """Smallest element at the contact line on the final level, in units of H.
 
     The tip region is self-similar below the elastocapillary length γ_s/G = s H, so
-    the grading reaches tip_fraction·s. Thin layers stop at TIP_SIZE_CAP·H: there the
-    tip lies far below the elastocapillary length, finer tip rings barely change h_r,
-    and they would make the surface-tension-dominated tip elements (s/h ≫ 1) stiff for
-    Newton.
+    the grading reaches tip_fraction·s. Thinner layers (s > TIP_GRADING_S_MAX) stop at
+    tip_fraction·TIP_GRADING_S_MAX H: there the tip lies far below the elastocapillary
+    length, finer tip rings barely change h_r, and they make the surface-tension-dominated
+    tip elements (s/h ≫ 1) stiff for Newton. β at n → 1 does see them (CHANGELOG): a
+    smaller tip_fraction refines the tip of every scene alike.
 
     Parameters
     ----------
@@ -155,7 +157,7 @@ def tip_element_size(scene: Scene, res: Resolution) -> float:
     Returns
     -------
     float
-        res.tip_fraction · min(s, TIP_SIZE_CAP/res.tip_fraction).
+        res.tip_fraction · min(s, TIP_GRADING_S_MAX).
 
     Example
     -------
@@ -165,7 +167,7 @@ def tip_element_size(scene: Scene, res: Resolution) -> float:
     >>> tip_element_size(Scene(100.0, 120.0), PRESETS["default"])
     0.001
     """
-    return res.tip_fraction * min(scene.s, TIP_SIZE_CAP / res.tip_fraction)
+    return res.tip_fraction * min(scene.s, TIP_GRADING_S_MAX)
 
 
 def elements_across(scene: Scene, res: Resolution) -> int:

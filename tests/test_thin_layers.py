@@ -93,17 +93,20 @@ def test_formulations_agree_at_s_1(solve):
 
 
 def test_beta_error_estimate_covers_a_finer_tip_on_a_thin_layer(solve):
-    """s = 100, 82.8°, default: thin layers stop their tip grading at TIP_SIZE_CAP, so at
-    n = 0.75 the first sample line lies outside the self-similar tip region and β still
-    moves when the tip elements shrink 8× — by more than the tip part used to say. The
-    estimate covers that move; h_r does not see the tip."""
-    from softridge.resolution import TIP_SIZE_CAP, Resolution, get_resolution
+    """s = 100, 82.8°, default: thin layers grade their tip as s = 10 does
+    (`TIP_GRADING_S_MAX`), so at n = 0.75 the first sample line lies outside the
+    self-similar tip region and β still moves when the tip elements shrink 8× (a smaller
+    tip_fraction) — by more than the tip part used to say. The estimate covers that move;
+    h_r does not see the tip."""
+    import dataclasses
+
+    from softridge.resolution import get_resolution, tip_element_size
 
     sol = solve(100.0, 82.8, resolution="default")
     p = get_resolution("default")
-    finer = Resolution("default", p.elements_per_arm, p.ring_ratio, p.column_growth, p.width_factor, p.refinements,
-                       tip_fraction=TIP_SIZE_CAP / 8 / 100.0)
+    finer = dataclasses.replace(p, tip_fraction=p.tip_fraction / 8)
     ref = solve(100.0, 82.8, resolution=finer)
+    assert ref.mesh.min_tip_element_size() == pytest.approx(tip_element_size(sol.scene, p) / 8, rel=1e-9)
     ns = (0.5, 0.75)
     b, b_ref = (softridge.beta(x.scene, ns, solution=x) for x in (sol, ref))
     moved = np.abs(np.array(b.beta) - b_ref.beta)

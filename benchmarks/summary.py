@@ -326,6 +326,22 @@ def main() -> str:
                           + f"; extrapolated A_0 = {lad['A_0']:.3f} ± {lad['uncertainty']:.3f} (observed order "
                           f"{lad['order']:.1f})."]
         lines += ["", "![tip_convergence.png](results/tip_convergence.png)", ""]
+    cov = _load("tip_coverage.json")
+    if cov:
+        lines += ["## β's error estimate against a finer tip", "",
+                  f"`bench_tip_coverage.py`: β at the {cov['resolution']} preset and with the tip alone "
+                  f"{cov['tip_factor']}× finer (`tip_fraction`), default sampling; the move |Δβ|/β against the "
+                  f"estimate's relative size, in % (**bold**: not covered). Covered: {cov['covered']} of "
+                  f"{cov['cells']}.", "",
+                  "| s | θ_S | " + " | ".join(f"n = {n}" for n in cov["n"]) + " |",
+                  "|---|---|" + "---|" * len(cov["n"])]
+        for r in cov["rows"]:
+            cells = []
+            for c in r["n"].values():
+                text = f"{c['move_rel'] * 100:.2f} / {c['estimate_rel'] * 100:.2f}"
+                cells.append(text if c["covered"] else f"**{text}**")
+            lines.append(f"| {r['s']:g} | {r['theta_s']:g}° | " + " | ".join(cells) + " |")
+        lines.append("")
     grad = _load("gradients.json")
     if grad:
         lines += ["## Gradients", "", "| scene | β [s] | value and grad [s] | ratio |", "|---|---|---|---|"]

@@ -39,7 +39,9 @@ class BetaResult:
     ``error_estimate`` = the sum of ``error_parts``: "mesh" |β_L − β_{L−1}| (the static
     solution one level coarser, on its own mesh, same lines and points; NaN without a
     coarser level), "sampling" |β − β(half the lines and points)| and "tip" (uncertainty
-    of the extrapolation of the tip law, see `dissipation._tip_extrapolation`).
+    of the part above the first sample line: the change of its fold-map limit one octave
+    deeper, or of the tip law's extrapolation where the lines do not approach the fold map;
+    see `softridge.dissipation`).
 
     Parameters
     ----------

@@ -29,7 +29,10 @@ Discretisation (one idea per step):
     per line, and the per-node sums serve every n (an array n gives β for each in one
     call). ``PowerLaw(n, method="exact")`` keeps the O(points²) product integration of
     every pair (2×2 Gauss for well-separated pairs), the reference;
-  * Y: Simpson in ln d, plus the part above the first line from its d^{−n} law.
+  * Y: Simpson in ln d, plus the part above the first line: the exact fold map's
+    (eq. (33), the ridge's limit at the tip) with the field's deviation from it decaying as a
+    power of depth (`_tip_limit`); where the lines do not show that decay, the d^{−n} law
+    from the first line extrapolated in its depth (`_tip_extrapolation`).
 """
 
 from __future__ import annotations
@@ -44,6 +47,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .angles import solid_angle
+from .asymptotics import fold_map_metric
 from .checks import is_complex, is_concrete, is_finite_real
 from .compilation import bucket, bucket_following, to_device
 from .element import TRI_POINTS, p2_values, physical_p2_gradients
@@ -788,13 +793,22 @@ def _line_integrals(X, C, Cinv, kernel, span):
 
 def _beta_from_metric(X, C, Cinv, depths, y_weights, tip_lines, s, gamma_ratio, kernel, span):
     """β of k fields at once: X (L, P), C and Cinv (k, L, P, 2, 2); outputs (k, …) + n.shape."""
-    lines = _line_integrals(X, C, Cinv, kernel, span)  # (k, L) + n.shape
+    # the exact fold map (eq. (33)) on the same points of the tip lines: what the line
+    # integrals tend to as d → 0; appended as lines of every field, so that one compiled
+    # line integral serves both
+    L, Xt = X.shape[0], X[tip_lines]
+    fold_C = (jnp.broadcast_to(c, C.shape[:1] + c.shape)
+              for c in fold_map_metric(Xt, -depths[tip_lines][:, None], solid_angle(gamma_ratio)))
+    both = _line_integrals(jnp.concatenate([X, Xt]), *(jnp.concatenate([a, f], axis=1) for a, f in
+                                                       zip((C, Cinv), fold_C, strict=True)), kernel, span)
+    lines, fold = both[:, :L], both[0, L:]  # (k, L) + n.shape, (T,) + n.shape
     # Above the first line of each rule the line integral follows the kernel's tip law
     # (eq. (34), integrated along a line); B[:, i] starts i octaves deep.
     d = depths[tip_lines].reshape((-1,) + (1,) * (lines.ndim - 2))
-    top = kernel.above(lines[:, tip_lines], d)
-    B = kernel.prefactor(s, gamma_ratio) * (jnp.einsum("kl...,tl->kt...", lines, y_weights) + top)
-    beta, tip_error = jax.vmap(_tip_extrapolation)(B)
+    pre = kernel.prefactor(s, gamma_ratio)
+    B = pre * (jnp.einsum("kl...,tl->kt...", lines, y_weights) + kernel.above(lines[:, tip_lines], d))
+    beta, tip_error = jax.vmap(_tip_limit, in_axes=(0, 0, None, None, None))(
+        B, lines[:, tip_lines], fold, pre * kernel.above(fold, d), kernel.tip_exponent_at(d))
     return beta, tip_error, B, lines
 
 
@@ -838,8 +852,70 @@ def _tip_extrapolation(B):
     return beta, error
 
 
+# the deviations from the fold map decay like d^κ over the tip lines with 0.1 ≤ κ < 1,
+# the three octave exponents within half of the first of each other
+KAPPA_RANGE = (0.1, 1.0)
+KAPPA_AGREEMENT = 0.5
+
+
+def _tip_limit(B, line, fold, fold_top, m):
+    """β as d₀ → 0 where the lines approach the fold map, and its uncertainty.
+
+    Near the contact line the ridge is the fold map (eq. (33)), so the line integral at
+    depth δ is I(δ) = I_f(δ)(1 + e(δ)) with I_f that of the fold map and e → 0. Where
+    the deviations e_i at the four tip lines (d₀·2^i) shrink towards the surface as one
+    power law, e ∝ δ^κ (the exponents κ_i = log₂(e_{i+1}/e_i) in KAPPA_RANGE and within
+    KAPPA_AGREEMENT·κ₀ of each other), the part above line i is the fold map's plus the
+    decaying deviation: for a tip law δ^{−m} (m the kernel's local exponent),
+
+        ∫₀^{d_i} I = ∫₀^{d_i} I_f · (1 + e_i (1 − m)/(1 − m + κ_i)).
+
+    As m → 1 every octave above the line weighs alike and the fold map alone sets that
+    part, which `_tip_extrapolation` would extrapolate from B. β is the value from line
+    0; its uncertainty the changes when it is formed from lines 1 and 2 instead.
+
+    Elsewhere `_tip_extrapolation` gives β. A deviation that decays like κ ≥ 1 is the
+    outer field's smooth part (the first line outside the inner region: thin layers); one
+    that barely decays (κ < 0.1), or does not, is a tip that does not reach the fold map
+    within the lines (thin layers near 180°, Gent near its limit), and the tip law from
+    the first line is the better model. Where the deviation shrinks from line 1 to line
+    0 but not as one power law (or too slowly to tell), any approach to the fold map
+    below the first line lies between the two: the uncertainty adds the distance to the
+    fold map's value (e = 0 above line 0).
+
+    Parameters
+    ----------
+    B : array (T,) + n
+        β with the tip law of each tip line.
+    line, fold : array (T,) + n
+        The line integrals at the tip lines, of the field and of the fold map.
+    fold_top : array (T,) + n
+        The fold map's part above each tip line, in units of β.
+    m : array, broadcast to (T,) + n
+        The kernel's tip exponent at each tip line (`tip_exponent_at`).
+    """
+    old_beta, old_error = _tip_extrapolation(B)
+    e = line / jnp.where(fold != 0.0, fold, 1.0) - 1.0  # (T,) + n
+    deeper, shallower = e[1:], e[:-1]
+    shrinks = (deeper * shallower > 0.0) & (jnp.abs(shallower) < jnp.abs(deeper))  # (T − 1,) + n
+    kappa = jnp.log2(jnp.where(shrinks, deeper / jnp.where(shrinks, shallower, 1.0), 2.0))
+    k_lo, k_hi = KAPPA_RANGE
+    power_law = (jnp.all(shrinks & (kappa >= k_lo) & (kappa < k_hi), axis=0)
+                 & (jnp.max(kappa, axis=0) - jnp.min(kappa, axis=0) <= KAPPA_AGREEMENT * kappa[0]))
+    # B_i with the part above line i from the fold map and the deviation decaying like δ^κ_i
+    m = jnp.broadcast_to(m, jnp.shape(e))[:-1]
+    w = (1.0 - m) / (1.0 - m + kappa)
+    limit = B[:-1] - fold_top[:-1] * e[:-1] * (1.0 - w)
+    approaching = shrinks[0]  # towards the fold map, at least from line 1 to line 0
+    fold_limit = B[0] - fold_top[0] * e[0]
+    beta = jnp.where(power_law, limit[0], old_beta)
+    error = jnp.where(power_law, jnp.abs(limit[0] - limit[1]) + jnp.abs(limit[1] - limit[2]),
+                      old_error + jnp.where(approaching, jnp.abs(fold_limit - old_beta), 0.0))
+    return beta, error
+
+
 def beta_from_displacement(u, ls: LineSampling, s, gamma_ratio, kernel):
-    """β of eq. (29) for nodal displacements u, with the tip extrapolation.
+    """β of eq. (29) for nodal displacements u, with the part above the first line (`_tip_limit`).
 
     JAX-differentiable in u, s, γ/γ_s and the kernel's parameters.
 
@@ -882,7 +958,7 @@ def beta_parts(u, ls: LineSampling, s, gamma_ratio, kernel):
     Returns
     -------
     beta : jax.Array
-        β after the tip extrapolation.
+        β with the part above the first line (`_tip_limit`).
     tip_error : jax.Array
         The uncertainty of that extrapolation.
     B : jax.Array (TIP_STARTS,)
@@ -964,7 +1040,7 @@ def _line_F_of_fields(us, ls):
 def beta_parts_of_line_F(F, lines: SampleLines, s, gamma_ratio, kernel):
     """`beta_parts` of k fields given by their deformation gradient at the samples.
 
-    The convolution, the Y rule and the tip extrapolation see only F and the lines, so
+    The convolution, the Y rule and the tip part see only F and the lines, so
     their compiled code is shared by all meshes: it is jitted once per size bucket of
     the line count (`padded_lines`), points per line, k, the shape of n and
     `kernel.span_for` decade of the lines. Differentiable in F, s, γ/γ_s and the

@@ -74,7 +74,7 @@ class ForceVelocity:
     delta_cos : ndarray (B,)
         cos θ_eq − cos θ = D/(γU) (dimensionless; β (U/U*)^n for Chasset–Thirion).
     delta_cos_error : ndarray (B,)
-        The uncertainty of ``delta_cos`` from the tip extrapolation (`dissipation`).
+        The uncertainty of ``delta_cos`` from the part above the first sample line (`dissipation`).
     delta_cos_linear : ndarray (B,)
         Linear theory for the same G*(ω) (`linear.dissipation_hat`).
     theta : ndarray (B,) or None

@@ -353,6 +353,26 @@ class PowerLaw:
         """
         return self.n
 
+    def tip_exponent_at(self, depth):
+        """The tip law's exponent at each depth: n everywhere (broadcast against ``depth``).
+
+        Parameters
+        ----------
+        depth : array
+            Depths d = 1 − Y, units of H.
+
+        Returns
+        -------
+        jax.Array
+            depth.shape + the shape of n.
+
+        Example
+        -------
+        >>> PowerLaw(0.5).tip_exponent_at(np.array([1e-3, 1e-2])).tolist()
+        [0.5, 0.5]
+        """
+        return jnp.asarray(self.n, float) + jnp.zeros_like(jnp.asarray(depth, float))
+
     def above(self, line_value, depth):
         """∫₀^d of the tip law c·δ^{−n} that has ``line_value`` at ``depth`` d: d·c/(1 − n).
 
@@ -896,6 +916,36 @@ class PronyKernel:
         jax.Array
         """
         return -0.5 / (gamma_ratio * jnp.asarray(s, float))
+
+    def tip_exponent_at(self, depth):
+        """The local exponent of the tip law I ∝ k̄ (`above`), −d ln k̄/d ln δ, at each depth.
+
+        0 where every term's memory outlasts the depth (an elastic kernel), 1 where none
+        does (a viscous one); a Prony fit of the power law n has about n in its range.
+
+        Parameters
+        ----------
+        depth : array
+            Depths d = 1 − Y, units of H, broadcast against the batch shape (NumPy rules).
+
+        Returns
+        -------
+        jax.Array
+
+        Example
+        -------
+        >>> k = PronyKernel(np.array([1.0]), np.array([1.0]))
+        >>> [round(float(m), 4) for m in k.tip_exponent_at(np.array([1e-6, 1e6]))]
+        [0.0, 1.0]
+        """
+        d = jnp.asarray(depth, float)
+        r = jnp.asarray(self.rates, float)
+        a = jnp.broadcast_to(jnp.asarray(self.weights, float), r.shape)
+
+        def log_mean(log_d):
+            return jnp.log(jnp.sum(a * _phi(r * jnp.exp(log_d)[..., None], 1), axis=-1))
+
+        return -jax.jvp(log_mean, (jnp.log(d),), (jnp.ones_like(d),))[1]
 
     def above(self, line_value, depth):
         """∫₀^d I(δ) dδ of the tip law I(δ) ∝ k̄(δ) = k₁(δ)/δ, the kernel's mean over [0, δ].

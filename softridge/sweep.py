@@ -648,7 +648,7 @@ def _describe(ds) -> None:
         "converged": ("1", "1 where the scene converged"),
         "dissipation": ("W/m", "dissipated power per unit contact-line length D(U), eq. (19)"),
         "delta_cos": ("1", "cos θ_eq − cos θ = D/(γU)"),
-        "delta_cos_error": ("1", "uncertainty of delta_cos from the tip extrapolation"),
+        "delta_cos_error": ("1", "uncertainty of delta_cos from the tip part"),
         "loss_tangent": ("1", "tan δ = G″/G′ at the ridge's frequency U/h_r"),
         "profile_X": ("H", "reference position along the free surface"),
         "profile_x": ("H", "deformed horizontal position of the free surface"),

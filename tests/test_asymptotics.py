@@ -25,6 +25,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+import softridge
 from softridge import asymptotics, tip
 from softridge import asymptotics as asy
 
@@ -252,6 +253,80 @@ def test_tip_extrapolation_is_uncertain_where_the_rate_is_not_seen():
     B = np.array([1.0, 1.0 - 1e-9, 1.0 - 1.1e-8, 1.0 - 1.11e-7])
     beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B)))
     assert r_max < 10.0 and beta == 1.0 and err == pytest.approx(1e-9, rel=1e-6)
+
+
+def _fold_map_lines(m, e, J=2.0, d0=1e-4):
+    """Tip lines d₀·2^i whose line integrals deviate by e from the fold map's J δ^{−m}."""
+    d = d0 * 2.0 ** np.arange(4)
+    fold = J * d**-m
+    return d, fold * (1.0 + np.asarray(e)), fold, fold * d / (1.0 - m)
+
+
+def test_tip_limit_recovers_the_limit_of_lines_approaching_the_fold_map():
+    """I(δ) = J δ^{−m}(1 + c δ^κ): β = ∫₀¹ I exactly (the fold map above the first line plus
+    the decaying deviation), with no uncertainty, for m up to 0.99 and κ over its range."""
+    from softridge.dissipation import _tip_limit
+
+    J, c = 2.0, -0.3
+    for m, kappa in ((0.5, 0.35), (0.9, 0.16), (0.99, 0.66), (0.99, 0.12)):
+        d, line, fold, fold_top = _fold_map_lines(m, c * (1e-4 * 2.0 ** np.arange(4)) ** kappa, J)
+        below = J * ((1.0 - d ** (1 - m)) / (1 - m) + c * (1.0 - d ** (1 - m + kappa)) / (1 - m + kappa))  # ∫_d^1 I
+        B = below + line * d / (1.0 - m)  # the tip law from each line
+        exact = J * (1.0 / (1 - m) + c / (1 - m + kappa))
+        beta, err = (float(x) for x in _tip_limit(*(jnp.asarray(a) for a in (B, line, fold, fold_top)), m))
+        assert beta == pytest.approx(exact, rel=1e-12)
+        assert err < 1e-11 * exact
+
+
+def test_tip_limit_falls_back_where_the_lines_do_not_approach_the_fold_map():
+    """Deviations that grow towards the surface (a tip moving away from the fold map) keep
+    the extrapolation of the tip law from B, with its uncertainty; deviations that shrink,
+    but not as one power law with 0.1 ≤ κ < 1, keep it too and add the distance to the fold
+    map's value (e = 0 above the first line) to the uncertainty."""
+    from softridge.dissipation import KAPPA_RANGE, _tip_extrapolation, _tip_limit
+
+    m = 0.9
+    B = jnp.asarray([1.0, 0.95, 0.92, 0.90])
+    old_beta, old_err = (float(x) for x in _tip_extrapolation(B))
+    cases = {"away": ([-0.3, -0.2, -0.1, -0.05], False),
+             "no one power law": ([-0.1, -0.2, -0.25, -0.27], True),
+             "outer field (κ ≥ 1)": (-0.01 * (2.0 ** KAPPA_RANGE[1]) ** np.arange(4) * 1.05 ** np.arange(4), True),
+             "too slow (κ < 0.1)": (-0.2 * (2.0 ** (0.9 * KAPPA_RANGE[0])) ** np.arange(4), True)}
+    for name, (e, approaching) in cases.items():
+        _, line, fold, fold_top = _fold_map_lines(m, e)
+        beta, err = (float(x) for x in _tip_limit(B, *(jnp.asarray(a) for a in (line, fold, fold_top)), m))
+        assert beta == old_beta, name
+        bracket = abs(float(B[0]) - fold_top[0] * e[0] - old_beta) if approaching else 0.0
+        assert err == pytest.approx(old_err + bracket, rel=1e-12), name
+
+
+def test_beta_at_n_near_1_does_not_move_with_a_finer_tip(solve):
+    """s = 1, 120°, default, n = 0.9 and 0.99: the part of β above the first sample line
+    comes from the fold map, so an 8× finer tip moves β by far less than 1 %, within an
+    estimate below 0.5 %; the tip law extrapolated from the first line alone (the rule
+    before) moved it 20–80× as far."""
+    import dataclasses
+
+    from softridge.dissipation import _tip_extrapolation, beta_parts, line_sampling, sampling_for
+    from softridge.kernel import PowerLaw
+    from softridge.resolution import get_resolution
+
+    p = get_resolution("default")
+    sol = solve(1.0, 120.0, resolution="default")
+    ref = solve(1.0, 120.0, resolution=dataclasses.replace(p, tip_fraction=p.tip_fraction / 8))
+    ns = (0.9, 0.99)
+    b, b_ref = (softridge.beta(x.scene, ns, solution=x) for x in (sol, ref))
+    beta = np.array(b.beta)
+    moved = np.abs(beta - b_ref.beta)
+    assert np.all(moved <= np.array(b.error_estimate))  # measured: 2.3e-4, 1.3e-4 of β ≤ 2.7e-3, 1.2e-3
+    assert np.all(np.array(b.error_estimate) < 5e-3 * beta)
+
+    def tip_law_alone(x):
+        ls = line_sampling(x, sampling_for(x.resolution))
+        B = beta_parts(x.displacement, ls, x.s, x.scene.gamma_ratio, PowerLaw(jnp.asarray(ns)))[2]
+        return np.array([float(_tip_extrapolation(B[:, i])[0]) for i in range(len(ns))])
+
+    assert np.all(np.abs(tip_law_alone(sol) - tip_law_alone(ref)) > 10 * moved)  # measured: 4.5e-3, 1.05e-2 of β
 
 
 def test_compare_tip_on_a_solved_ridge(solve):

@@ -15,11 +15,13 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from softridge.angles import solid_angle
+from softridge.asymptotics import fold_map_metric
 from softridge.dissipation import (
     _CONTRACT,
     Sampling,
     _components,
-    _tip_extrapolation,
+    _tip_limit,
     beta_from_displacement,
     beta_parts_of_fields,
     line_sampling,
@@ -175,23 +177,30 @@ def test_synthetic_lines_match_product_integration():
     assert e_exact < 1e-6
 
 
-def _beta_of_lines(lines, ls, s, gamma_ratio, n):
-    """β from line integrals (L,) + n.shape, as `dissipation._beta_from_metric` forms it."""
+def _beta_of_lines(lines, fold, ls, s, gamma_ratio, n):
+    """β from the line integrals (L,) + n.shape and the fold map's on the tip lines (T,) + n.shape,
+    as `dissipation._beta_from_metric` forms it."""
     k = PowerLaw(n)
     d = ls.depths[ls.tip_lines].reshape((-1,) + (1,) * (lines.ndim - 1))
-    top = k.above(lines[ls.tip_lines], d)
-    B = k.prefactor(s, gamma_ratio) * (jnp.tensordot(ls.y_weights, lines, axes=1) + top)
-    return _tip_extrapolation(B)[0]
+    pre = k.prefactor(s, gamma_ratio)
+    B = pre * (jnp.tensordot(ls.y_weights, lines, axes=1) + k.above(lines[ls.tip_lines], d))
+    return _tip_limit(B, lines[ls.tip_lines], fold, pre * k.above(fold, d), k.tip_exponent_at(d))[0]
+
+
+def _reference_of_metric(X, C, Cinv, n):
+    c = (jnp.diff(_components(C), axis=1) * _CONTRACT)[:, None]
+    b = jnp.diff(_components(Cinv), axis=1)[:, None]
+    return _reference_lines(X, c, b, n.reshape(-1))[:, 0].reshape(X.shape[:1] + n.shape)
 
 
 def _beta_reference(u, ls, s, gamma_ratio, n):
     """β with the 4×4 Gauss pair weights (the reference), differentiable in u and n."""
     X, C, Cinv = metric_on_lines(u, ls)
-    c = (jnp.diff(_components(C), axis=1) * _CONTRACT)[:, None]
-    b = jnp.diff(_components(Cinv), axis=1)[:, None]
     n = jnp.asarray(n)
-    lines = _reference_lines(X, c, b, n.reshape(-1))[:, 0].reshape(X.shape[:1] + n.shape)
-    return _beta_of_lines(lines, ls, s, gamma_ratio, n)
+    Xt = X[ls.tip_lines]
+    fold_C, fold_Cinv = fold_map_metric(Xt, -ls.depths[ls.tip_lines][:, None], solid_angle(gamma_ratio))
+    return _beta_of_lines(_reference_of_metric(X, C, Cinv, n), _reference_of_metric(Xt, fold_C, fold_Cinv, n),
+                          ls, s, gamma_ratio, n)
 
 
 @jax.jit

@@ -14,6 +14,13 @@ interval |X| < d/8 before) and the recovered shear on the symmetry line 0. β mo
 9.1e-5, 3.5e-4 (s = 1), 8.4e-5, 6.0e-4 (s = 100), 4.2e-5, 2.7e-4 (s = 316, Gent), each
 within its pinned error estimate; ∂β/∂θ_S by 6e-4, 1.1e-3, 2.9e-3 relative; h_r unchanged.
 
+∂β/∂θ_S re-pinned on 2026-12-25 (git 68e2c93 plus the working tree of that day): the part of
+β above the first sample line comes from the fold map where the lines approach it
+(`dissipation._tip_limit`). ∂β/∂θ_S moved by 8.1e-5 (s = 1) and 4.2e-4 (s = 316, Gent)
+relative and agrees with central differences to 5.6e-10 and 2.6e-9; at s = 100 (coarse,
+the tip law kept) it is unchanged. β moved within its pinned estimates (s = 1: 2.3e-6,
+1.6e-4; s = 316: 1.3e-4, 1.0e-3 relative) and stays pinned.
+
 Tolerances: h_r and β within their own error estimates at pinning time (sol.error_estimate,
 BetaResult.error_estimate), and the estimates themselves within a factor 2 of the pinned
 ones. ∂β/∂θ_S (the derivative of the discrete β) within 5× its measured agreement with
@@ -36,7 +43,7 @@ PINNED = {
         s=1.0, theta=120.0, resolution="default", material={},
         ridge_height=(0.16513288714663593, 2.420388623211589e-05),
         beta={0.25: (0.13950180407155116, 1.1956130307144708e-04), 0.5: (0.5220351134237372, 2.093643924888644e-04)},
-        dbeta_dtheta=(-0.002650545342494948, 1.3e-9),  # (value per degree, relative agreement with FD)
+        dbeta_dtheta=(-0.0026503312900577, 5.6e-10),  # (value per degree, relative agreement with FD)
     ),
     # s = 100, θ_S = 82.8°, Neo-Hookean, coarse
     "s100-82.8-coarse": dict(
@@ -50,7 +57,7 @@ PINNED = {
         s=316.0, theta=120.0, resolution="coarse", material=dict(model="gent", I_m=10.0),
         ridge_height=(0.966233075437423, 4.179201794526355e-04),
         beta={0.25: (0.054420247438479806, 1.207708050121624e-03), 0.5: (0.3461809258942441, 9.15322604276253e-03)},
-        dbeta_dtheta=(-0.000383762435103305, 4.0e-9),
+        dbeta_dtheta=(-0.00038360003259449167, 2.6e-9),
     ),
 }
 

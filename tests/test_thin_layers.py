@@ -110,6 +110,6 @@ def test_beta_error_estimate_covers_a_finer_tip_on_a_thin_layer(solve):
     ns = (0.5, 0.75)
     b, b_ref = (softridge.beta(x.scene, ns, solution=x) for x in (sol, ref))
     moved = np.abs(np.array(b.beta) - b_ref.beta)
-    assert np.all(moved <= np.array(b.error_estimate))  # measured: 4.7e-4 ≤ 5.4e-3, 0.075 ≤ 0.19
+    assert np.all(moved <= np.array(b.error_estimate))  # measured: 4.5e-4 ≤ 6.2e-3, 0.072 ≤ 0.30
     assert moved[1] > 0.01 * b.beta[1]  # measured: 1.9 % (the move is real, not round-off)
     assert sol.ridge_height == pytest.approx(ref.ridge_height, abs=1e-6)  # measured: < 5e-7

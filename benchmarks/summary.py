@@ -340,7 +340,8 @@ def main() -> str:
             for c in r["n"].values():
                 text = f"{c['move_rel'] * 100:.2f} / {c['estimate_rel'] * 100:.2f}"
                 cells.append(text if c["covered"] else f"**{text}**")
-            lines.append(f"| {r['s']:g} | {r['theta_s']:g}° | " + " | ".join(cells) + " |")
+            gent = f", Gent I_m = {r['I_m']:g}" if r.get("I_m") else ""
+            lines.append(f"| {r['s']:g} | {r['theta_s']:g}°{gent} | " + " | ".join(cells) + " |")
         lines.append("")
     grad = _load("gradients.json")
     if grad:

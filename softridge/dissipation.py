@@ -824,7 +824,7 @@ RATE_RANGE = (1.2, 4.0)  # the ratios r = Δ₁/Δ₀ taken as geometric by _tip
 
 
 def _tip_extrapolation(B):
-    """β as the first tip depth d₀ → 0, and the uncertainty of that limit.
+    """β as the first tip depth d₀ → 0, the uncertainty of that limit, and whether both rates were seen.
 
     Replacing the field above d₀ by the pure tip law leaves an error that decays like a
     power of d₀ (the tip field approaches the fold map slowly); B[i] uses d₀·2^i. With
@@ -849,13 +849,17 @@ def _tip_extrapolation(B):
     beta = jnp.where(ok0, limit0, B[0])
     fallback = jnp.where(r0 > r_max, jnp.abs(d0), jnp.abs(d0) / (r_min - 1.0))
     error = jnp.where(ok0, jnp.where(ok1, jnp.abs(limit0 - limit1), jnp.abs(correction0)), fallback)
-    return beta, error
+    return beta, error, ok0 & ok1
 
 
 # the deviations from the fold map decay like d^κ over the tip lines with 0.1 ≤ κ < 1,
 # the three octave exponents within half of the first of each other
 KAPPA_RANGE = (0.1, 1.0)
 KAPPA_AGREEMENT = 0.5
+# |e₀| at least this: well above the line integrals' own accuracy (their sampling error,
+# ~1e-3), so that its decay can be measured (near 180° the fold map's strain is tiny and
+# e ~ 5e-3 stalls at ~2e-3 under finer tips)
+DEVIATION_RESOLVED = 0.01
 
 
 def _tip_limit(B, line, fold, fold_top, m):
@@ -865,8 +869,9 @@ def _tip_limit(B, line, fold, fold_top, m):
     depth δ is I(δ) = I_f(δ)(1 + e(δ)) with I_f that of the fold map and e → 0. Where
     the deviations e_i at the four tip lines (d₀·2^i) shrink towards the surface as one
     power law, e ∝ δ^κ (the exponents κ_i = log₂(e_{i+1}/e_i) in KAPPA_RANGE and within
-    KAPPA_AGREEMENT·κ₀ of each other), the part above line i is the fold map's plus the
-    decaying deviation: for a tip law δ^{−m} (m the kernel's local exponent),
+    KAPPA_AGREEMENT·κ₀ of each other, |e₀| ≥ DEVIATION_RESOLVED), the part above line i
+    is the fold map's plus the decaying deviation: for a tip law δ^{−m} (m the kernel's
+    local exponent),
 
         ∫₀^{d_i} I = ∫₀^{d_i} I_f · (1 + e_i (1 − m)/(1 − m + κ_i)).
 
@@ -879,9 +884,10 @@ def _tip_limit(B, line, fold, fold_top, m):
     that barely decays (κ < 0.1), or does not, is a tip that does not reach the fold map
     within the lines (thin layers near 180°, Gent near its limit), and the tip law from
     the first line is the better model. Where the deviation shrinks from line 1 to line
-    0 but not as one power law (or too slowly to tell), any approach to the fold map
-    below the first line lies between the two: the uncertainty adds the distance to the
-    fold map's value (e = 0 above line 0).
+    0 but not as one power law (or too slowly to tell), and B does not converge
+    geometrically either (the extrapolation's rate not seen twice), any approach to the
+    fold map below the first line lies between the two: the uncertainty adds the
+    distance to the fold map's value (e = 0 above line 0).
 
     Parameters
     ----------
@@ -894,19 +900,21 @@ def _tip_limit(B, line, fold, fold_top, m):
     m : array, broadcast to (T,) + n
         The kernel's tip exponent at each tip line (`tip_exponent_at`).
     """
-    old_beta, old_error = _tip_extrapolation(B)
+    old_beta, old_error, geometric = _tip_extrapolation(B)
     e = line / jnp.where(fold != 0.0, fold, 1.0) - 1.0  # (T,) + n
     deeper, shallower = e[1:], e[:-1]
     shrinks = (deeper * shallower > 0.0) & (jnp.abs(shallower) < jnp.abs(deeper))  # (T − 1,) + n
     kappa = jnp.log2(jnp.where(shrinks, deeper / jnp.where(shrinks, shallower, 1.0), 2.0))
     k_lo, k_hi = KAPPA_RANGE
     power_law = (jnp.all(shrinks & (kappa >= k_lo) & (kappa < k_hi), axis=0)
-                 & (jnp.max(kappa, axis=0) - jnp.min(kappa, axis=0) <= KAPPA_AGREEMENT * kappa[0]))
+                 & (jnp.max(kappa, axis=0) - jnp.min(kappa, axis=0) <= KAPPA_AGREEMENT * kappa[0])
+                 & (jnp.abs(e[0]) >= DEVIATION_RESOLVED))
     # B_i with the part above line i from the fold map and the deviation decaying like δ^κ_i
     m = jnp.broadcast_to(m, jnp.shape(e))[:-1]
     w = (1.0 - m) / (1.0 - m + kappa)
     limit = B[:-1] - fold_top[:-1] * e[:-1] * (1.0 - w)
-    approaching = shrinks[0]  # towards the fold map, at least from line 1 to line 0
+    # towards the fold map from line 1 to line 0, where B does not converge geometrically
+    approaching = shrinks[0] & ~geometric
     fold_limit = B[0] - fold_top[0] * e[0]
     beta = jnp.where(power_law, limit[0], old_beta)
     error = jnp.where(power_law, jnp.abs(limit[0] - limit[1]) + jnp.abs(limit[1] - limit[2]),

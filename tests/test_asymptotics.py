@@ -224,10 +224,10 @@ def test_tip_extrapolation_recovers_a_power_law_limit():
 
     for p in (0.3, 0.62, 1.0, 1.9):
         B = 2.0 - 0.5 * (1e-3 * 2.0 ** np.arange(4)) ** p
-        beta, err = _tip_extrapolation(jnp.asarray(B))
+        beta, err, geometric = _tip_extrapolation(jnp.asarray(B))
         assert float(beta) == pytest.approx(2.0, rel=1e-12)
-        assert float(err) < 1e-12
-    beta, err = _tip_extrapolation(jnp.asarray([1.0, 1.0, 1.0, 1.0]))  # no tip contribution at all
+        assert float(err) < 1e-12 and bool(geometric)
+    beta, err, _ = _tip_extrapolation(jnp.asarray([1.0, 1.0, 1.0, 1.0]))  # no tip contribution at all
     assert float(beta) == 1.0 and float(err) == 0.0
 
 
@@ -242,16 +242,16 @@ def test_tip_extrapolation_is_uncertain_where_the_rate_is_not_seen():
     r_min, r_max = RATE_RANGE
     # differences that shrink by only 1.05 per octave towards the tip (r₀ = 1.05)
     B = 2.0 - 0.01 * np.cumsum(1.05 ** -np.arange(4))[::-1] + 0.01
-    beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B)))
+    beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B))[:2])
     d0 = B[0] - B[1]
     assert beta == B[0] and err == pytest.approx(abs(d0) / (r_min - 1.0), rel=1e-12)
     # geometric at r = 1.5 over the first octave only (then r₁ = 0.2)
     B = np.array([1.0, 0.9, 0.75, 0.72])
-    beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B)))
+    beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B))[:2])
     assert beta == pytest.approx(1.0 + 0.1 / 0.5) and err == pytest.approx(0.1 / 0.5)
     # decay by 10 per octave: B[0] kept, |Δ₀| its uncertainty
     B = np.array([1.0, 1.0 - 1e-9, 1.0 - 1.1e-8, 1.0 - 1.11e-7])
-    beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B)))
+    beta, err = (float(x) for x in _tip_extrapolation(jnp.asarray(B))[:2])
     assert r_max < 10.0 and beta == 1.0 and err == pytest.approx(1e-9, rel=1e-6)
 
 
@@ -281,23 +281,29 @@ def test_tip_limit_recovers_the_limit_of_lines_approaching_the_fold_map():
 def test_tip_limit_falls_back_where_the_lines_do_not_approach_the_fold_map():
     """Deviations that grow towards the surface (a tip moving away from the fold map) keep
     the extrapolation of the tip law from B, with its uncertainty; deviations that shrink,
-    but not as one power law with 0.1 ≤ κ < 1, keep it too and add the distance to the fold
-    map's value (e = 0 above the first line) to the uncertainty."""
-    from softridge.dissipation import KAPPA_RANGE, _tip_extrapolation, _tip_limit
+    but not as one power law with 0.1 ≤ κ < 1 or below 1 % at the first line, keep it
+    too, and where B does not converge
+    geometrically either the distance to the fold map's value (e = 0 above the first line)
+    joins the uncertainty."""
+    from softridge.dissipation import DEVIATION_RESOLVED, KAPPA_RANGE, _tip_extrapolation, _tip_limit
 
     m = 0.9
-    B = jnp.asarray([1.0, 0.95, 0.92, 0.90])
-    old_beta, old_err = (float(x) for x in _tip_extrapolation(B))
     cases = {"away": ([-0.3, -0.2, -0.1, -0.05], False),
              "no one power law": ([-0.1, -0.2, -0.25, -0.27], True),
              "outer field (κ ≥ 1)": (-0.01 * (2.0 ** KAPPA_RANGE[1]) ** np.arange(4) * 1.05 ** np.arange(4), True),
-             "too slow (κ < 0.1)": (-0.2 * (2.0 ** (0.9 * KAPPA_RANGE[0])) ** np.arange(4), True)}
-    for name, (e, approaching) in cases.items():
-        _, line, fold, fold_top = _fold_map_lines(m, e)
-        beta, err = (float(x) for x in _tip_limit(B, *(jnp.asarray(a) for a in (line, fold, fold_top)), m))
-        assert beta == old_beta, name
-        bracket = abs(float(B[0]) - fold_top[0] * e[0] - old_beta) if approaching else 0.0
-        assert err == pytest.approx(old_err + bracket, rel=1e-12), name
+             "too slow (κ < 0.1)": (-0.2 * (2.0 ** (0.9 * KAPPA_RANGE[0])) ** np.arange(4), True),
+             "below the lines' accuracy": (-0.5 * DEVIATION_RESOLVED * (2.0 ** 0.4) ** np.arange(4), True)}
+    B_slow = jnp.asarray([1.0, 0.95, 0.92, 0.90])  # differences that do not shrink: not geometric
+    B_geometric = jnp.asarray(2.0 - 0.5 * (1e-3 * 2.0 ** np.arange(4)) ** 0.6)
+    for B in (B_slow, B_geometric):
+        old_beta, old_err, geometric = (float(x) for x in _tip_extrapolation(B))
+        for name, (e, approaching) in cases.items():
+            _, line, fold, fold_top = _fold_map_lines(m, e)
+            beta, err = (float(x) for x in _tip_limit(B, *(jnp.asarray(a) for a in (line, fold, fold_top)), m))
+            assert beta == old_beta, name
+            bracket = abs(float(B[0]) - fold_top[0] * e[0] - old_beta) if approaching and not geometric else 0.0
+            assert err == pytest.approx(old_err + bracket, rel=1e-12), name
+    assert not bool(_tip_extrapolation(B_slow)[2]) and bool(_tip_extrapolation(B_geometric)[2])
 
 
 def test_beta_at_n_near_1_does_not_move_with_a_finer_tip(solve):

@@ -856,9 +856,9 @@ def _tip_extrapolation(B):
 # the three octave exponents within half of the first of each other
 KAPPA_RANGE = (0.1, 1.0)
 KAPPA_AGREEMENT = 0.5
-# |e₀| at least this: well above the line integrals' own accuracy (their sampling error,
-# ~1e-3), so that its decay can be measured (near 180° the fold map's strain is tiny and
-# e ~ 5e-3 stalls at ~2e-3 under finer tips)
+# |e₀| at least this: well above the line integrals' own accuracy (their sampling error),
+# so that its decay can be measured; near 180°, where the fold map's strain is tiny, the
+# deviation stalls at about that accuracy (CHANGELOG)
 DEVIATION_RESOLVED = 0.01
 
 

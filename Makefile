@@ -3,16 +3,18 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
-# pip byte-compiles what it installs one file at a time (32 of 48 s here); compileall does
-# the same on every core afterwards, so that no process pays it at import
-# (PYTHONDONTWRITEBYTECODE=1 environments never write it then)
+# The environment is installed by uv (from PyPI, into the venv): it downloads and unpacks in
+# parallel and byte-compiles on every core (--compile-bytecode), so that no process pays the
+# compilation at import (PYTHONDONTWRITEBYTECODE=1 environments never write it then). Where
+# uv cannot be had, pip does the same, one file at a time, with compileall on every core after.
 COMPILE = $(BIN)/python -m compileall -q -j 0 "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" >/dev/null || true
+INSTALL = install() { { $(BIN)/pip install --quiet uv 2>/dev/null \
+		&& $(BIN)/uv pip install --python $(BIN)/python --quiet --compile-bytecode -e "$$1"; } \
+		|| { $(BIN)/pip install --quiet --no-compile -e "$$1" && $(COMPILE); }; }; install
 
 $(BIN)/softridge: pyproject.toml
 	$(PY) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet --no-compile -e '.[dev]'
-	$(COMPILE)
+	$(INSTALL) '.[dev]'
 	touch $@
 
 .PHONY: run test bench
@@ -60,5 +62,5 @@ bench: $(BIN)/softridge
 .PHONY: docs
 docs: $(BIN)/softridge
 	$(BIN)/python -c 'import sphinx, myst_nb, pydata_sphinx_theme, mathjax, ipykernel, jupytext' 2>/dev/null \
-		|| { $(BIN)/pip install --quiet --no-compile -e '.[docs]' && $(COMPILE); }
+		|| { $(INSTALL) '.[docs]'; }
 	$(BIN)/python -m sphinx -E -W --keep-going -b html docs docs/_build/html

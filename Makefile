@@ -44,8 +44,10 @@ browser:
 		|| echo "make: chromium not found and not installable here: tests/test_docs.py skips its browser checks"
 
 bench: $(BIN)/softridge
+	$(BIN)/python -c 'import nutils' 2>/dev/null || { $(INSTALL) '.[dev,peer]'; }  # the peer of bench_nutils
 	$(BIN)/python benchmarks/bench_ridge.py
 	$(BIN)/python benchmarks/bench_cold.py
+	$(BIN)/python benchmarks/bench_nutils.py
 	$(BIN)/python benchmarks/bench_linsolve.py
 	$(BIN)/python benchmarks/bench_linear.py
 	$(BIN)/python benchmarks/bench_beta.py

@@ -160,6 +160,13 @@ def _speed_goals() -> list[str]:
             r = cold["summary"][key]
             rows.append(f"| `softridge ridge --s 1 --theta 120`, fresh process, {label} | {r['cli_median_s']:.2f} s | "
                         f"≤ {goal:g} s | h_r ± {r['error_estimate']:.1e} H |")
+    nutils = _load("nutils.json")
+    if nutils:
+        r = next(x for x in nutils["resolutions"] if x["resolution"] == "default")
+        rows.append(f"| the same command on a filled cache against Nutils {nutils['nutils_version']} at matched "
+                    f"accuracy, fresh processes, alternating in one run | {r['ratio']:.3f} × Nutils "
+                    f"({r['cli_median_s']:.2f} s / {r['nutils_process_s']:.1f} s) | ≤ 0.1 × Nutils | h_r of both "
+                    f"equal to {r['h_r_rel_diff']:.0e}; its error {r['softridge_h_r_error_vs_finest']:.1e} |")
     if beta:
         for key, goal in (("1 n", 0.2), ("4 n", 0.4)):
             r = beta["beta_from_solution"][key]
@@ -419,6 +426,29 @@ def main() -> str:
                 lines.append(f"| {r['resolution']} | {r['dofs']} | {r['softridge_h_r_error_vs_finest']:.1e} | "
                              f"{name.replace('_', ' ')} | {x['ridge_height']:.12f} | {rel} | "
                              f"{x['newton_iterations']} | {x['cold_s']:.2f} | {x['warm_s']:.2f} | {ratios} |")
+        lines.append("")
+    nutils = _load("nutils.json")
+    if nutils:
+        lines += ["## A second peer: Nutils", "",
+                  f"θ_S = 120°, s = 1, the isochoric Neo-Hookean of `softridge ridge` (`bench_nutils.py`, Nutils "
+                  f"{nutils['nutils_version']}, `pip install softridge[peer]`): 𝒰 as one Nutils functional of a P2 "
+                  "displacement and a P1 pressure on softridge's base mesh (`nutils.mesh.simplex`), softridge's "
+                  "schedule (load continuation on the base mesh from the last equilibrium, Nutils' "
+                  "LinesearchNewton; red refinement by `topo.refined`, the same meshes; the fields carried over by "
+                  "an L2 projection onto the nested spaces; Newton at full load per level). Same equations on the "
+                  "same meshes, so matched accuracy is the same resolution: h_r error against the finest level is "
+                  "softridge's from the ladder. Fresh processes, medians of "
+                  f"{nutils['repeats']} alternating runs: the Nutils process imports Nutils, reads the base mesh "
+                  "and solves; the command line also writes its figure and files.", "",
+                  "| resolution | DOFs | h_r (Nutils) | rel. diff to softridge | h_r error | Newton its (Nutils) | "
+                  "Nutils process [s] | of it import / solve [s] | `softridge ridge` [s] | ratio |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+        for r in nutils["resolutions"]:
+            cli = f"{r['cli_median_s']:.2f} | {r['ratio']:.3f}" if "ratio" in r else "— | —"
+            lines.append(f"| {r['resolution']} | {r['dofs']} | {r['nutils_ridge_height']:.12f} | "
+                         f"{r['h_r_rel_diff']:.1e} | {r['softridge_h_r_error_vs_finest']:.1e} | "
+                         f"{r['nutils_newton_iterations']} | {r['nutils_process_s']:.2f} | "
+                         f"{r['nutils_import_s']:.2f} / {r['nutils_solve_s']:.2f} | {cli} |")
         lines.append("")
     text = "\n".join(lines)
     (HERE / "README.md").write_text(text)

@@ -57,6 +57,7 @@ bench: $(BIN)/softridge
 	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/bench_tip.py
 	$(BIN)/python benchmarks/bench_tip_coverage.py
+	$(BIN)/python benchmarks/bench_figures.py
 	$(BIN)/python benchmarks/summary.py
 
 # The documentation site (docs/README.md): Sphinx + myst-nb, every example executed as a

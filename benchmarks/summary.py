@@ -182,13 +182,21 @@ def _speed_goals() -> list[str]:
         rows.append(f"| fit of n and I_m to {f['points']} points from a far start, {grad['resolution']}, "
                     f"{f['workers']} threads | {f['wall_time_s']:.1f} s | ≤ 30 s | n ± {f['n_err']:.1e}, "
                     f"I_m ± {f['I_m_err']:.2g} (standard errors) |")
+    figures = _load("figures.json")
+    if figures:
+        for name, r in figures["runs"].items():
+            goal = figures["goals_s"]["quick" if name.startswith("quick") else "full"]
+            rows.append(f"| `softridge figures{' --quick' if name.startswith('quick') else ''}`, fresh process, "
+                        f"empty output folder, {name.split(', ', 1)[1]} | {r['wall_s']:.1f} s | ≤ {goal:g} s | "
+                        "each figure's own (its numbers in figures.json) |")
     if not rows:
         return []
     return ["## Speed goals (issue 18), from the files below", "",
             "Each row from its own benchmark's last run (the machine's speed drifts by up to 2× between hours "
             "and days: compare within one file).", "",
             "| what | measured | goal | error of the result |", "|---|---|---|---|", *rows, "",
-            "`softridge figures` and `make test` are timed outside `make bench` (CHANGELOG).", ""]
+            "The full `softridge figures` set (`bench_figures.py --full`, about 20 minutes) and `make test` are "
+            "timed outside `make bench` (CHANGELOG).", ""]
 
 
 def main() -> str:

@@ -25,9 +25,12 @@ run: $(BIN)/softridge
 # pytest-xdist workers (a module, and the three modules sharing the executed examples, stay
 # on one worker: tests/conftest.py); the documentation site, which shows those executed
 # notebooks instead of running the examples again; then the site opened in headless
-# Chromium (tests/test_docs.py).
-test: lint browser
-	$(BIN)/python -m pytest -q -n 2 --dist loadgroup --ignore=tests/test_docs.py
+# Chromium (tests/test_docs.py). Chromium is installed (where it is missing) in the background
+# while the environment is made and the tests run: only the last step needs it.
+test:
+	@$(MAKE) --no-print-directory browser & browser=$$!; \
+		$(MAKE) --no-print-directory lint && $(BIN)/python -m pytest -q -n 2 --dist loadgroup --ignore=tests/test_docs.py; \
+		status=$$?; wait $$browser; exit $$status
 	$(MAKE) --no-print-directory docs
 	$(BIN)/python -m pytest -q tests/test_docs.py
 

@@ -7,7 +7,7 @@ Each run is the command line in a fresh process, into an empty output folder (so
 is solved again: the folder holds the cache of solves), in two states of JAX's persistent
 compilation cache: empty (the first process on a fresh machine) and filled by that first run
 (every later process). `--quick` always; `--full` adds the full set on the filled cache (about
-20 minutes on this machine, so not part of `make bench`). The per-figure seconds are those the
+7 minutes on this machine, so not part of `make bench`). The per-figure seconds are those the
 command writes to its summary.
 """
 
@@ -70,5 +70,5 @@ def main(full: bool = False) -> dict:
 
 if __name__ == "__main__":
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--full", action="store_true", help="the full set as well (about 20 minutes)")
+    p.add_argument("--full", action="store_true", help="the full set as well (about 7 minutes)")
     main(p.parse_args().full)

@@ -195,7 +195,7 @@ def _speed_goals() -> list[str]:
             "Each row from its own benchmark's last run (the machine's speed drifts by up to 2× between hours "
             "and days: compare within one file).", "",
             "| what | measured | goal | error of the result |", "|---|---|---|---|", *rows, "",
-            "The full `softridge figures` set (`bench_figures.py --full`, about 20 minutes) and `make test` are "
+            "The full `softridge figures` set (`bench_figures.py --full`, about 7 minutes) and `make test` are "
             "timed outside `make bench` (CHANGELOG).", ""]
 
 

@@ -47,6 +47,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))  # the shared machine record, the CLI timing
 from bench_cold import cli  # noqa: E402
+from bench_peer import softridge_errors  # noqa: E402  (the peer extra holds scikit-fem and Nutils)
 from machine import machine  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -201,15 +202,6 @@ def nutils_process(mesh_file: Path) -> dict:
     out = subprocess.run([sys.executable, __file__, "--child", str(mesh_file)], capture_output=True, text=True,
                          check=True).stdout
     return json.loads(out.strip().splitlines()[-1]) | {"process_s": time.perf_counter() - t0}
-
-
-def softridge_errors() -> dict:
-    """softridge's relative h_r error against its finest level, per resolution (convergence.json)."""
-    path = HERE / "results" / "convergence.json"
-    if not path.exists():
-        return {}
-    scene = next(sc for sc in json.loads(path.read_text())["scenes"] if sc["label"] == "120°, s = 1")
-    return {r["level"]: r.get("ridge_height_error") for r in scene["ladder"]}
 
 
 def main(resolutions=RESOLUTIONS, repeats: int = 3) -> dict:

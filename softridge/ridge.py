@@ -7,7 +7,9 @@ Pipeline (each stage reuses the previous one):
      solution of a nearby scene (``initial_guess``, as sweeps do along s), Newton at
      full load from that solution interpolated onto the base mesh;
   3. red refinement, exact P2 interpolation of the solution, a few Newton steps
-     at full load — repeated ``refinements`` times;
+     at full load — repeated ``refinements`` times (where the interpolation folds
+     between the coarse quadrature points, through the law with det F shifted, else
+     back along the load path);
   4. h_r on the last two levels gives the error estimate.
 """
 
@@ -25,7 +27,7 @@ from .assembly import Discretization, discretize
 from .continuation import ContinuationOptions, ContinuationRecord, continuation
 from .errors import SolverError
 from .linsolve import Factorization
-from .materials import as_material
+from .materials import VolumeShifted, as_material
 from .mesh import prolongate, refine
 from .newton import NewtonOptions, NewtonProblem, newton
 from .resolution import get_resolution, scene_mesh
@@ -34,7 +36,7 @@ from .solution import RidgeSolution, tip_angle
 from .solver_cache import resolve_cache
 
 THIN_LAYER_S = 1e3  # above it a stalled continuation is told about the base-mesh limit
-HOMOTOPY_DIFFERENCE = 1e-6  # step in t of ∂r/∂t, the warm re-solve's predictor (r is smooth in the parameters)
+HOMOTOPY_DIFFERENCE = 1e-6  # step in t of ∂r/∂t, the predictor along homotopies (r is smooth in the parameters)
 
 
 def _require_x64() -> None:
@@ -261,7 +263,7 @@ def solve_ridge(
     # equilibria met on the way, (load, level, state): where the interpolated solution
     # of the coarser level fails on the finer one, the finer level re-enters the path here
     path = [(lam, 0, zk) for lam, zk in zip(rec.loads, rec.states, strict=True)]
-    restarts = []
+    restarts, shifts = [], []
     previous = None
     for _ in range(res.refinements):
         t0 = time.perf_counter()
@@ -271,10 +273,16 @@ def solve_ridge(
         z0 = fine.reduce(previous, p0)
         timings["mesh"] += time.perf_counter() - t0
         # inadmissible when the finer quadrature points see the coarse field between the
-        # coarse ones: Newton returns at once and the level re-enters the load path
+        # coarse ones: Newton returns at once; a fold (det F ≤ 0) is crossed with the
+        # volume shifted, anything else re-enters the load path
         z, st, factor = newton(newton_problem(fine, material, params.s, load), z0, newton_options)
         stats.merge(st)
-        if not st.converged:
+        carried = None if st.converged else _through_shifted_volume(fine, material, params, z0, newton_options,
+                                                                    continuation_options, stats)
+        if carried is not None:
+            z, factor, shift = carried
+            shifts.append({"level": fine.mesh.level, "volume_shift": shift})
+        elif not st.converged:
             z, factor, start, rec_fine = _reenter_path(levels, fine, path, material, params, newton_options,
                                                        continuation_options, stats, heights, st.message)
             path += [(lam, len(levels), zk) for lam, zk in zip(rec_fine.loads, rec_fine.states, strict=True)]
@@ -284,6 +292,7 @@ def solve_ridge(
         heights.append(_ridge_height(disc, z))
         dofs.append(disc.n_dofs)
     timings["level_restarts"] = restarts
+    timings["level_volume_shifts"] = shifts
     u, p = disc.expand(z)
     if not (np.all(np.isfinite(u)) and np.all(np.isfinite(p))):
         raise SolverError("solution contains non-finite values", {"scene": params.to_dict()})
@@ -376,6 +385,64 @@ def _prolongate_state(levels: list, level: int, z: np.ndarray, fine: Discretizat
         u, p = coarse.expand(z)
         z = finer.reduce(*prolongate(coarse.mesh, finer.mesh, u, p))
     return z
+
+
+# The shift δ that makes a folded interpolated state admissible, as a multiple of how far
+# det F went below 0, plus a floor (NH 60°, s = 3e3: det F ≥ −0.155 there, δ = 0.5 carried it)
+VOLUME_SHIFT_FACTOR, VOLUME_SHIFT_FLOOR = 2.0, 0.2
+SHIFTED_START_DAMPED_STEPS = 8
+
+
+def _through_shifted_volume(fine, material, params, z0, newton_options, continuation_options, stats):
+    """The finer level's equilibrium from an interpolated state that folds between the coarse
+    quadrature points, through the law with det F shifted (`materials.VolumeShifted`).
+
+    Newton at full load with the shifted law from the interpolated state, then the shift to 0
+    by continuation. Only where the fold is the only thing wrong: None when the law is not
+    isochoric, when the shifted state is still inadmissible (a strain bound), or when Newton
+    or the continuation gives up (then the level re-enters the load path). Returns
+    (z, factorization, δ) otherwise, z the equilibrium of the law itself."""
+    if not material.isochoric:
+        return None
+    margin = blockwise.strain_margin(fine, material, z0)
+    if margin > 0.0:  # admissible: Newton failed for another reason
+        return None
+    shift = VOLUME_SHIFT_FACTOR * -margin + VOLUME_SHIFT_FLOOR
+    s, load = params.s, params.gamma_ratio
+
+    def problem(t):  # the shift a fraction t of the way to 0
+        return newton_problem(fine, VolumeShifted(material, shift * (1.0 - t)), s, load)
+
+    first = problem(0.0)
+    if not first.admissible(z0):
+        return None
+    # like a level's own first Newton run this one starts with damped steps (6 at NH 60°,
+    # s = 3e3, before it converged in 10); a start that only crawls gives up after a few more
+    patient = dataclasses.replace(newton_options, max_damped_steps=SHIFTED_START_DAMPED_STEPS)
+    z, st, factor = newton(first, z0, patient)
+    stats.merge(st)
+    if not st.converged:
+        return None
+    try:
+        z, factor, st, _ = continuation(problem, homotopy_rate(problem), z, 1.0, newton_options,
+                                        dataclasses.replace(continuation_options, initial_step=1.0), factor=factor,
+                                        what="the volume shift to 0")
+    except SolverError:
+        return None
+    stats.merge(st)
+    # the shift is 0 at t = 1: confirm with the law itself (its own kernels)
+    z, st, factor = newton(newton_problem(fine, material, s, load), z, newton_options, factor)
+    stats.merge(st)
+    return (z, factor, shift) if st.converged else None
+
+
+def homotopy_rate(problem):
+    """−∂r/∂t of a homotopy t ↦ NewtonProblem, by a one-sided difference in t (r is smooth in
+    the parameters): the predictor of `continuation` along it."""
+    def rate(t, z):
+        return -(problem(t + HOMOTOPY_DIFFERENCE).residual(z) - problem(t).residual(z)) / HOMOTOPY_DIFFERENCE
+
+    return rate
 
 
 MAX_REENTRY_TRIES = 3  # Newton solves from earlier equilibria before starting from rest
@@ -610,13 +677,11 @@ def resolve_ridge(
         m = jax.tree_util.tree_map(mix, old.material, params.material)
         return newton_problem(disc, m, mix(old.s, params.s), mix(old.gamma_ratio, params.gamma_ratio))
 
-    def rate(t, z):  # −∂r/∂t at (t, z): a one-sided difference towards the new parameters
-        return -(problem(t + HOMOTOPY_DIFFERENCE).residual(z) - problem(t).residual(z)) / HOMOTOPY_DIFFERENCE
-
     options = ContinuationOptions(initial_step=1.0, growth=1.0, min_step=2.0**-max_halvings,
                                   step_iterations=newton_options.max_iterations)
     try:
-        z, factor, stats, _ = continuation(problem, rate, z, 1.0, newton_options, options, factor=factor,
+        z, factor, stats, _ = continuation(problem, homotopy_rate(problem), z, 1.0, newton_options, options,
+                                           factor=factor,
                                            what=f"warm re-solve from {old.to_dict()} to {params.to_dict()}")
     except SolverError as err:
         d = err.diagnostics

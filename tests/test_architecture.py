@@ -20,7 +20,7 @@ ROOT = pathlib.Path(softridge.__file__).parent
 LAYERS = {
     0: {"_config", "compilation", "angles", "checks", "errors", "frozen", "solver_cache", "kernel", "element", "units",
         "rheology", "unique", "materials", "materials.base", "materials.neo_hookean", "materials.gent",
-        "materials.yeoh"},
+        "materials.yeoh", "materials.shifted"},
     1: {"mesh", "assembly", "energy", "blockwise", "locate", "scene", "resolution", "linear", "asymptotics"},
     2: {"linsolve", "newton", "continuation", "implicit"},
     3: {"solution", "ridge", "dissipation", "beta", "sensitivity", "tip", "export"},

@@ -70,6 +70,7 @@ def test_gent_near_its_limit_reenters_the_load_path(solve):
     iso = solve(1e3, 120.0, model="gent", I_m=3.0)
     restarts = iso.timings["level_restarts"]
     assert [r["level"] for r in restarts] == [1]
+    assert iso.timings["level_volume_shifts"] == ()  # a strain bound, which no volume shift repairs
     assert 0.0 < restarts[0]["start_load"] < iso.scene.gamma_ratio
     old = solve(1e3, 120.0, material=Gent(3.0, formulation="paper"))
     assert len(old.timings["level_restarts"]) == 0
@@ -223,3 +224,63 @@ def test_a_warm_re_solve_starts_from_the_parameter_tangent(solve):
     z, stats, _ = newton(at_new, z_old, NewtonOptions(), factorization(old, cache))
     assert stats.converged and stats.iterations >= new.newton_iterations
     assert new.ridge_height == pytest.approx(float(z[int(disc.arrays.tip_uy)]), rel=1e-10)
+
+
+def test_the_volume_shifted_law_is_the_law_where_no_volume_is_lost():
+    """VolumeShifted(law, δ): at δ = 0 the law's energy to the last bit; where det F = 1
+    (simple shear) the law's energy for any δ; elsewhere its invariant and admissibility see
+    det F + δ, so a fold of det F = −0.1 is admissible at δ = 0.5 and not at δ = 0."""
+    import jax.numpy as jnp
+
+    from softridge.materials import NeoHookean, VolumeShifted
+
+    shear = jnp.array([[1.0, 0.7], [0.0, 1.0]])
+    stretch = jnp.array([[1.3, 0.2], [0.1, 0.8]])
+    folded = jnp.array([[1.0, 0.3], [0.0, -0.1]])
+    for law in (NeoHookean(), Gent(5.0)):
+        for F in (shear, stretch):
+            assert float(VolumeShifted(law, 0.0).energy_density(F, 0.3)) == float(law.energy_density(F, 0.3))
+        assert float(VolumeShifted(law, 0.5).energy_density(shear, 0.3)) == pytest.approx(
+            float(law.energy_density(shear, 0.3)), rel=1e-15)
+        assert float(VolumeShifted(law, 0.5).energy_density(stretch, 0.3)) != pytest.approx(
+            float(law.energy_density(stretch, 0.3)), rel=1e-3)
+        assert float(law.strain_margin(folded)) == pytest.approx(-0.1)
+        assert float(VolumeShifted(law, 0.5).strain_margin(folded)) == pytest.approx(0.4)
+        assert np.isinf(float(law.energy_density(folded, 0.0)))
+        assert np.isfinite(float(VolumeShifted(law, 0.5).energy_density(folded, 0.0)))
+
+
+def test_a_fold_between_quadrature_points_is_carried_through_the_shifted_volume(solve):
+    """An equilibrium with one element folded at a quadrature point (a midpoint node pushed
+    towards the opposite vertex), as an interpolated coarse solution can be on the finer
+    mesh: plain Newton refuses to start there; the shifted law starts, and the shift
+    continued to 0 returns the equilibrium of the law itself (the same h_r and state)."""
+    from softridge.newton import NewtonOptions, NewtonStats, newton
+
+    sol = solve(1.0, 120.0)
+    disc = discretize(sol.mesh)
+    material = sol.scene.material
+    z = disc.reduce(sol.displacement, sol.pressure)
+    mesh = sol.mesh
+    # an element inside the layer, away from the contact line: its midpoint m01 pushed 60 %
+    # of the way to the opposite vertex folds it near v2's corner
+    centre = mesh.nodes[mesh.elements[:, :3]].mean(axis=1)
+    e = int(np.argmin(np.abs(centre[:, 0] - 0.6) + np.abs(centre[:, 1] - 0.5)))
+    v0, v1, v2, m01 = mesh.elements[e, [0, 1, 2, 3]]
+    u = np.array(sol.displacement)
+    u[m01] += 0.6 * (mesh.nodes[v2] - mesh.nodes[m01])
+    folded = disc.reduce(u, sol.pressure)
+    problem = ridge.newton_problem(disc, material, sol.s, sol.scene.gamma_ratio)
+    assert not problem.admissible(folded)
+    _, st, _ = newton(problem, folded, NewtonOptions())
+    assert not st.converged and st.iterations == 0
+    stats = NewtonStats()
+    carried = ridge._through_shifted_volume(disc, material, sol.scene, folded, NewtonOptions(),
+                                            cont.ContinuationOptions(), stats)
+    assert carried is not None
+    z_new, _, shift = carried
+    print("MEASURED", "volume shift", shift, "iterations", stats.iterations, np.abs(z_new - z).max())
+    assert shift > 0.0
+    assert ridge._ridge_height(disc, z_new) == pytest.approx(sol.ridge_height, rel=1e-10)
+    np.testing.assert_allclose(z_new, z, rtol=0, atol=1e-10)  # measured: 2.1e-12 (δ = 0.33, 16 iterations)
+

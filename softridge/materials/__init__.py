@@ -12,13 +12,14 @@ from types import MappingProxyType
 from .base import FORMULATIONS, Material, isochoric_invariant, strain_invariant
 from .gent import Gent
 from .neo_hookean import NeoHookean
+from .shifted import VolumeShifted
 from .yeoh import Yeoh
 
 MATERIALS = MappingProxyType({cls.name: cls for cls in (NeoHookean, Gent, Yeoh)})
 MODELS = tuple(MATERIALS)
 
-__all__ = ["FORMULATIONS", "MATERIALS", "MODELS", "Gent", "Material", "NeoHookean", "Yeoh", "as_material",
-           "isochoric_invariant", "material_from_dict", "strain_invariant"]
+__all__ = ["FORMULATIONS", "MATERIALS", "MODELS", "Gent", "Material", "NeoHookean", "VolumeShifted", "Yeoh",
+           "as_material", "isochoric_invariant", "material_from_dict", "strain_invariant"]
 
 
 def _required(cls) -> list[str]:

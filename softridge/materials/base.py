@@ -51,15 +51,19 @@ def strain_invariant(F: jax.Array) -> jax.Array:
     return jnp.sum(F * F) - 2.0
 
 
-def isochoric_invariant(F: jax.Array) -> jax.Array:
+def isochoric_invariant(F: jax.Array, volume_shift=0.0) -> jax.Array:
     """Ī = tr(F·Fᵀ)/det F − 2: the first invariant of the volume-preserving part F/√det F.
 
-    Equal to `strain_invariant` where det F = 1; a uniform dilation gives Ī = 0.
+    Equal to `strain_invariant` where det F = 1; a uniform dilation gives Ī = 0. With a
+    ``volume_shift`` δ (`softridge.materials.VolumeShifted`), tr(F·Fᵀ)(1 + δ)/(det F + δ) − 2:
+    the same where det F = 1, and defined down to det F = −δ.
 
     Parameters
     ----------
     F : array (2, 2)
-        Deformation gradient ∂x/∂X, det F > 0.
+        Deformation gradient ∂x/∂X, det F > −δ.
+    volume_shift : float or jax.Array
+        δ ≥ 0 (default 0: the invariant itself).
 
     Returns
     -------
@@ -72,7 +76,9 @@ def isochoric_invariant(F: jax.Array) -> jax.Array:
     >>> float(isochoric_invariant(2.0 * jnp.eye(2)))
     0.0
     """
-    return jnp.sum(F * F) / jnp.linalg.det(F) - 2.0
+    if isinstance(volume_shift, float) and volume_shift == 0.0:  # the laws themselves: no shift traced
+        return jnp.sum(F * F) / jnp.linalg.det(F) - 2.0
+    return jnp.sum(F * F) * (1.0 + volume_shift) / (jnp.linalg.det(F) + volume_shift) - 2.0
 
 
 def static_field(default):
@@ -167,6 +173,8 @@ class Material:
     name: str = ""
     formulation: str = "isochoric"
     bounds_strain: bool = False  # the law has a strain_bound
+    # δ of `VolumeShifted`: the isochoric invariant and its admissibility see det F + δ
+    volume_shift = 0.0
     # interval (lo, hi[, lo_closed]) of each parameter (data field), checked by `checked`
     ranges: Mapping = MappingProxyType({})
 
@@ -289,7 +297,7 @@ class Material:
         >>> float(NeoHookean().invariant(F)), float(NeoHookean(formulation="paper").invariant(F))
         (0.5, 3.0)
         """
-        return isochoric_invariant(F) if self.isochoric else strain_invariant(F)
+        return isochoric_invariant(F, self.volume_shift) if self.isochoric else strain_invariant(F)
 
     @property
     def rest_pressure(self) -> float:
@@ -338,7 +346,7 @@ class Material:
         if self.bounds_strain:
             ok = self.strain_bound(I) > 0.0
         if self.isochoric:
-            ok = ok & (J > 0.0)
+            ok = ok & (J + self.volume_shift > 0.0)
         W = jnp.where(ok, self.strain_energy(jnp.where(ok, I, 0.0)), jnp.inf)
         return W - p * (J - 1.0)
 
@@ -358,7 +366,8 @@ class Material:
         jax.Array
             Of shape ``F.shape[:-2]`` (ones for a law that cannot be inadmissible).
         """
+        volume = jnp.linalg.det(F) + self.volume_shift
         if self.bounds_strain:
             margin = self.strain_bound(self.invariant(F))
-            return jnp.minimum(margin, jnp.linalg.det(F)) if self.isochoric else margin
-        return jnp.linalg.det(F) if self.isochoric else jnp.ones(F.shape[:-2])
+            return jnp.minimum(margin, volume) if self.isochoric else margin
+        return volume if self.isochoric else jnp.ones(F.shape[:-2])

@@ -52,27 +52,9 @@ class VolumeShifted(Material):
         return self.law.bounds_strain
 
     def strain_energy(self, I: jax.Array) -> jax.Array:
-        """The law's W/G of the (shifted) invariant.
-
-        Parameters
-        ----------
-        I : jax.Array
-
-        Returns
-        -------
-        jax.Array
-        """
+        """The law's W/G (`Material.strain_energy`), of the shifted invariant."""
         return self.law.strain_energy(I)
 
     def strain_bound(self, I: jax.Array) -> jax.Array:
-        """The law's bound of the (shifted) invariant.
-
-        Parameters
-        ----------
-        I : jax.Array
-
-        Returns
-        -------
-        jax.Array
-        """
+        """The law's bound (`Material.strain_bound`), of the shifted invariant."""
         return self.law.strain_bound(I)

@@ -35,7 +35,7 @@ class VolumeShifted(Material):
     >>> import jax.numpy as jnp
     >>> from softridge.materials import NeoHookean
     >>> folded = jnp.array([[1.0, 0.0], [0.0, -0.1]])  # det F = −0.1
-    >>> float(VolumeShifted(NeoHookean(), 0.5).strain_margin(folded))
+    >>> round(float(VolumeShifted(NeoHookean(), 0.5).strain_margin(folded)), 6)
     0.4
     """
 

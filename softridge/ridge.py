@@ -387,9 +387,12 @@ def _prolongate_state(levels: list, level: int, z: np.ndarray, fine: Discretizat
     return z
 
 
-# The shift δ that makes a folded interpolated state admissible, as a multiple of how far
-# det F went below 0, plus a floor (NH 60°, s = 3e3: det F ≥ −0.155 there, δ = 0.5 carried it)
+# The shift δ that makes a folded interpolated state admissible: a multiple of how far
+# det F went below 0, plus a floor, so that Newton's first steps stay inside the shifted
+# admissible set (the values carried the thin-layer scenes of the CHANGELOG)
 VOLUME_SHIFT_FACTOR, VOLUME_SHIFT_FLOOR = 2.0, 0.2
+# damped Newton steps in a row before the shifted start is given up: more than a level's
+# own first run takes before it turns quadratic, fewer than a start that only crawls spends
 SHIFTED_START_DAMPED_STEPS = 8
 
 
@@ -416,15 +419,13 @@ def _through_shifted_volume(fine, material, params, z0, newton_options, continua
     first = problem(0.0)
     if not first.admissible(z0):
         return None
-    # like a level's own first Newton run this one starts with damped steps (6 at NH 60°,
-    # s = 3e3, before it converged in 10); a start that only crawls gives up after a few more
     patient = dataclasses.replace(newton_options, max_damped_steps=SHIFTED_START_DAMPED_STEPS)
     z, st, factor = newton(first, z0, patient)
     stats.merge(st)
     if not st.converged:
         return None
     try:
-        z, factor, st, _ = continuation(problem, homotopy_rate(problem), z, 1.0, newton_options,
+        z, factor, st, _ = continuation(problem, _homotopy_rate(problem), z, 1.0, newton_options,
                                         dataclasses.replace(continuation_options, initial_step=1.0), factor=factor,
                                         what="the volume shift to 0")
     except SolverError:
@@ -436,7 +437,7 @@ def _through_shifted_volume(fine, material, params, z0, newton_options, continua
     return (z, factor, shift) if st.converged else None
 
 
-def homotopy_rate(problem):
+def _homotopy_rate(problem):
     """−∂r/∂t of a homotopy t ↦ NewtonProblem, by a one-sided difference in t (r is smooth in
     the parameters): the predictor of `continuation` along it."""
     def rate(t, z):
@@ -680,7 +681,7 @@ def resolve_ridge(
     options = ContinuationOptions(initial_step=1.0, growth=1.0, min_step=2.0**-max_halvings,
                                   step_iterations=newton_options.max_iterations)
     try:
-        z, factor, stats, _ = continuation(problem, homotopy_rate(problem), z, 1.0, newton_options, options,
+        z, factor, stats, _ = continuation(problem, _homotopy_rate(problem), z, 1.0, newton_options, options,
                                            factor=factor,
                                            what=f"warm re-solve from {old.to_dict()} to {params.to_dict()}")
     except SolverError as err:

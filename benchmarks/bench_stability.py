@@ -1,8 +1,9 @@
 """Stability map: every scene of a grid either converges and passes its checks, or refuses
 with a specific error — never a silent wrong number.
 
-Run: `.venv/bin/python benchmarks/bench_stability.py [resolution] [--refused] [--s-max S]`
-(default "coarse"; ``--s-max`` runs only the scenes with s ≤ S). ``--refused`` keeps the
+Run: `.venv/bin/python benchmarks/bench_stability.py [resolution] [--refused] [--s-min S]
+[--s-max S]` (default "coarse"; ``--s-min``/``--s-max`` run only the scenes with s in that
+range and keep every other row of the results file as it was). ``--refused`` keeps the
 converged rows of the last results file (marked with the version that ran them), reruns
 the others and runs the grid's scenes the file does not hold yet, cheapest first (the
 file is written after every scene: an interrupted run resumes).
@@ -117,7 +118,7 @@ def plot(rows, path):
     plt.close(fig)
 
 
-def main(resolution: str = "coarse", only_refused: bool = False, s_max: float = math.inf) -> dict:
+def main(resolution: str = "coarse", only_refused: bool = False, s_min: float = 0.0, s_max: float = math.inf) -> dict:
     import softridge
 
     softridge.enable_x64()
@@ -126,23 +127,26 @@ def main(resolution: str = "coarse", only_refused: bool = False, s_max: float = 
     suffix = "" if resolution == "coarse" else f"_{resolution}"
     path = HERE / "results" / f"stability{suffix}.json"
     kept, before = {}, {}
-    if only_refused and path.exists():
+    if path.exists():
         old = json.loads(path.read_text())
         if old["resolution"] != resolution:
             raise SystemExit(f"{path} holds resolution {old['resolution']!r}, not {resolution!r}")
+        # the rows not rerun stay in the file, each with the version that ran it
+        before = {_key(r): r | {"version": r.get("version", "≤ 0.2.0")} for r in old["scenes"]}
+    if only_refused:
         # keep what converged, and what this version already reran (the file is written
         # after every scene, so an interrupted rerun resumes); quick refusals first
-        before = {_key(r): r | {"version": r.get("version", "≤ 0.2.0")} for r in old["scenes"]}
         kept = {k: r for k, r in before.items()
                 if r["status"] == "converged" or (r["status"] == "refused" and r["version"] == softridge.__version__)}
     # new scenes first, thin layers and sharp angles (the slow ones) last
     order = sorted(scenes, key=lambda sc: (before[sc]["time_s"] if sc in before else 0.0, sc[0], -sc[1]))
     done = dict(kept)
     for scene in order:
-        if scene in done or scene[0] > s_max:
+        if scene in done or not s_min <= scene[0] <= s_max:
             continue
         s, theta, model, I_m = scene
-        r = run_scene(s, theta, model, I_m, resolution) | {"version": softridge.__version__}
+        r = run_scene(s, theta, model, I_m, resolution) | {"version": softridge.__version__,
+                                                             "date": time.strftime("%Y-%m-%d")}
         done[scene] = r
         print(f"{model:11s} I_m={I_m} θ={theta:6.1f} s={s:8.0e}: {r['status']:9s} {r['time_s']:6.1f} s "
               + (r.get("error", "") or f"h_r={r['ridge_height']:.6g} tip err {r['tip_angle_error']:+.3f}°"), flush=True)
@@ -176,6 +180,7 @@ if __name__ == "__main__":
     parser.add_argument("resolution", nargs="?", default="coarse")
     parser.add_argument("--refused", action="store_true",
                         help="keep the converged rows of the results file; run the others and the missing ones")
+    parser.add_argument("--s-min", type=float, default=0.0, help="run only the scenes with s from this")
     parser.add_argument("--s-max", type=float, default=math.inf, help="run only the scenes with s up to this")
     args = parser.parse_args()
-    main(args.resolution, only_refused=args.refused, s_max=args.s_max)
+    main(args.resolution, only_refused=args.refused, s_min=args.s_min, s_max=args.s_max)

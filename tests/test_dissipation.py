@@ -57,10 +57,11 @@ def test_beta_differentiable_in_n(solve):
     sol = solve(1.0, 120.0, resolution="coarse")
     ls = line_sampling(sol, "coarse")
 
+    @jax.jit  # one compilation for the three values (eager dispatch compiles op by op)
     def f(n):
         return beta_from_displacement(sol.displacement, ls, sol.s, 1.0, n)
 
-    g = float(jax.grad(f)(0.4))
+    g = float(jax.jit(jax.grad(f))(0.4))
     fd = (float(f(0.4 + 1e-5)) - float(f(0.4 - 1e-5))) / 2e-5
     assert g == pytest.approx(fd, rel=2e-9)  # measured: 4.2e-10
 

@@ -256,10 +256,9 @@ def test_array_n_is_the_loop_over_n(solve):
 def test_gradients_match_the_reference(solve):
     """jax.grad of β in u (all nodal displacements) and in n, n = 0.4, coarse.
 
-    Measured (relative norm of the difference): expsum vs the reference 8e-12 (u) and
-    1.4e-14 (n); the exact 2×2 Gauss weights vs the reference 1.1e-6 (u) — a gradient
-    entry sees single rows of pair weights, each off by up to 1.3e-6 — and 2.0e-8 (n). So
-    expsum meets 1e-8 against the reference; the exact method does not."""
+    Measured (relative norm of the difference): expsum vs the reference 3.5e-12 (u) and
+    2e-16 … 7e-16 (n); the exact 2×2 Gauss weights vs the reference 2.8e-8 (u) and 1.6e-8
+    (n), the accuracy of their far pairs."""
     sol = solve(1.0, 120.0, resolution="coarse")
     ls = line_sampling(sol, SMALL)
     u = jnp.asarray(sol.displacement)
@@ -268,15 +267,17 @@ def test_gradients_match_the_reference(solve):
     def beta(u, n, method):
         return beta_from_displacement(u, ls, sol.s, 1.0, PowerLaw(n, method=method))
 
-    grads = {m: jax.grad(beta, argnums=(0, 1))(u, n0, m) for m in METHODS}
-    grads["reference"] = jax.grad(_beta_reference, argnums=(0, 4))(u, ls, sol.s, 1.0, n0)
+    # jitted: eager dispatch of a gradient compiles it op by op
+    grad = jax.jit(jax.grad(beta, argnums=(0, 1)), static_argnums=2)
+    grads = {m: grad(u, n0, m) for m in METHODS}
+    grads["reference"] = jax.jit(jax.grad(_beta_reference, argnums=(0, 4)))(u, ls, sol.s, 1.0, n0)
     gu = {m: np.asarray(g[0]) for m, g in grads.items()}
     gn = {m: float(g[1]) for m, g in grads.items()}
     ref_u = np.linalg.norm(gu["reference"])
     err = {m: (np.linalg.norm(gu[m] - gu["reference"]) / ref_u, abs(gn[m] / gn["reference"] - 1.0)) for m in METHODS}
     print("MEASURED", "grad", err)
-    assert err["expsum"][0] < 1e-8 and err["expsum"][1] < 1e-8
-    assert err["exact"][0] < 1e-5 and err["exact"][1] < 1e-7
+    assert err["expsum"][0] < 3e-11 and err["expsum"][1] < 1e-13
+    assert err["exact"][0] < 1e-7 and err["exact"][1] < 1e-7
 
 
 def test_elastic_kernel_is_the_tail_alone():

@@ -12,6 +12,11 @@ solution whose checksum does not match its outputs file is not used (only re-sol
 when a new output needs it; the outputs stay valid). An outputs file that fails its
 checksum is removed and recomputed.
 
+Processes that share a cache (a sweep's workers, figures run side by side, two notebooks)
+compute a scene once: `SceneCache.claim` holds a lock on the scene's byte of the folder's
+``.locks`` file while one of them computes it, and the others wait for its entry instead of
+solving it again. The system releases the lock of a process that dies.
+
 A directory that cannot be written raises `CacheWriteError` (an OSError naming the
 directory): `SceneCache.check_writable` before a sweep computes anything, `store` when a
 write fails (disk full); the temporary file is removed and the entry left as it was.
@@ -19,6 +24,7 @@ write fails (disk full); the temporary file is removed and the entry left as it 
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import io
@@ -33,6 +39,7 @@ from .scene import Scene
 from .solution import RidgeSolution
 
 CACHE_FORMAT = 2  # 2: keyed by the material's description
+LOCKS = ".locks"  # one byte-range lock per scene (at the key's offset): one file, not one per entry
 
 
 def scene_key(scene: Scene, resolution: Resolution, version: str) -> str:
@@ -143,6 +150,37 @@ class SceneCache:
         except OSError as err:
             raise CacheWriteError(f"cache_dir: cannot write to the cache directory {str(self.root)!r}: "
                                   f"{_reason(err)}") from err
+
+    @contextlib.contextmanager
+    def claim(self, key: str):
+        """Hold the scene ``key`` for this process while it computes it (blocks while another holds it).
+
+        A POSIX record lock on one byte of ``<root>/.locks``, at an offset given by the key:
+        released when the process ends, however it ends. Where no lock can be taken (no
+        ``fcntl``, a folder that cannot be written) the scene is computed without one.
+
+        Parameters
+        ----------
+        key : str
+            The scene's key (`scene_key`).
+        """
+        try:
+            import fcntl
+        except ImportError:  # not POSIX: no lock, at worst a scene computed twice
+            yield
+            return
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+            fd = os.open(self.root / LOCKS, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError:  # a read-only cache: nothing will be stored, so nothing to guard
+            yield
+            return
+        offset = int(key[:12], 16)  # a collision only makes two scenes take turns
+        try:
+            fcntl.lockf(fd, fcntl.LOCK_EX, 1, offset)
+            yield
+        finally:
+            os.close(fd)  # closing releases the lock
 
     def store(self, key: str, outputs: dict, solution: RidgeSolution | None = None) -> None:
         """Write a scene's outputs (merged over what is stored) and optionally its solution.

@@ -10,7 +10,9 @@ What a sweep computes is only what it was asked for:
   (`solve_ridge(initial_guess=…)`), not from rest;
 * with ``cache_dir`` every scene's solution and outputs go to disk as soon as they
   are computed (`cache.SceneCache`): a rerun, an interrupted sweep or another figure
-  reuses them, and asks only for what is missing (a new n reuses the stored solution).
+  reuses them, and asks only for what is missing (a new n reuses the stored solution);
+  a scene that another process is computing into the same cache is waited for, not
+  solved twice (`cache.SceneCache.claim`).
 
 Parallel: scenes of one (θ_S, I_m) chain in s; chains (split into contiguous
 segments when there are fewer chains than workers) run on local processes
@@ -37,7 +39,6 @@ import multiprocessing
 import numbers
 import os
 import re
-import sys
 import time
 import traceback
 import warnings
@@ -53,6 +54,7 @@ from .checks import validate_n
 from .dissipation import Sampling, sampling_for
 from .errors import ParallelFallbackWarning, SolverError
 from .materials import as_material
+from .processes import init_worker, pool_unavailable, spawn_pool
 from .resolution import Resolution, get_resolution, tip_element_size
 from .scene import Scene, as_scene, check_s, check_theta, surface_energy_ratio
 from .solution import RidgeSolution
@@ -161,11 +163,19 @@ def _start_solution(start, cache: SceneCache | None):
 def run_scene(task: SceneTask, start=None) -> SceneResult:
     """Compute what ``task`` is missing; ``start`` is the neighbour (a solution, a
     SceneResult, a cache key, or None) used only if a static solve is needed."""
+
+    cache = SceneCache(task.cache_root) if task.cache_root else None
+    if cache is None:
+        return _compute_scene(task, start, None)
+    with cache.claim(task.key):  # another process computing this scene: wait, then read what it stored
+        return _compute_scene(task, start, cache)
+
+
+def _compute_scene(task: SceneTask, start, cache: SceneCache | None) -> SceneResult:
     from .beta import beta
     from .force_velocity import dissipation_force
     from .ridge import solve_ridge
 
-    cache = SceneCache(task.cache_root) if task.cache_root else None
     stored = cache.outputs(task.key) if cache else {}
     static, ns, speeds = _missing(task, stored)
     if not static and not ns and not speeds:
@@ -215,17 +225,9 @@ def _describe_exception(err: BaseException) -> str:
     return text
 
 
-def _init_worker() -> None:
-    from ._config import enable_x64
-    from .compilation import enable_compilation_cache
-
-    enable_x64()  # the user asked for a sweep: its worker processes compute in float64
-    enable_compilation_cache()  # and load the kernels the others compiled (SOFTRIDGE_COMPILATION_CACHE)
-
-
 def run_scene_in_worker(task: SceneTask, start=None) -> SceneResult:
     """`run_scene` in a Dask worker process, which has to be switched to float64 first."""
-    _init_worker()
+    init_worker()
     return run_scene(task, start)
 
 
@@ -714,26 +716,6 @@ def _progress_bar(total: int, enabled: bool):
     return tqdm(total=total, unit="scene", desc="softridge sweep", leave=True)
 
 
-def _pool_unavailable() -> str | None:
-    """Why spawned worker processes cannot start in this process, or None.
-
-    A spawned worker imports the caller's ``__main__`` by name (``python -m``) or by its
-    file; without a file (``python -c``, a notebook, the REPL) it does not import it at
-    all. A ``__file__`` that is not a file (``<stdin>``) cannot be imported.
-    """
-    main = sys.modules.get("__main__")
-    if getattr(getattr(main, "__spec__", None), "name", None):
-        return None
-    path = getattr(main, "__file__", None)
-    if path is None:
-        return None
-    full = os.path.join(multiprocessing.process.ORIGINAL_DIR or os.getcwd(), path)
-    if not os.path.isfile(full):
-        return (f"the main script {path!r} is not a file (read from standard input?), so a spawned worker "
-                "cannot import it")
-    return None
-
-
 def _run_serial(pending: list, results: dict, record, cache) -> None:
     """The chains in this process, in order, each scene from its neighbour's solution
     (tasks already in ``results`` are skipped: a fallback after a pool broke)."""
@@ -798,7 +780,7 @@ def _run(chains, cache, workers, client, progress, on_failure):
             stats["workers"] = 1
             _run_serial(pending, results, record, cache)
         else:
-            reason = _pool_unavailable()
+            reason = pool_unavailable()
             if reason is None:
                 stats["workers"] = workers
                 before = len(results)
@@ -842,8 +824,7 @@ def _run(chains, cache, workers, client, progress, on_failure):
 def _run_processes(workers: int, segments: list, record) -> None:
     """One future per scene; a segment's next scene is submitted when the previous one
     is done, with the previous solution as its start (that is the only dependency)."""
-    ctx = multiprocessing.get_context("spawn")  # JAX is multithreaded: fork is unsafe
-    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker) as pool:
+    with spawn_pool(workers) as pool:
         running = {}
 
         def submit(seg_index, position, start):

@@ -337,7 +337,9 @@ def test_disk_full_from_the_command_line_exits_2_naming_the_directory(standin, m
     err = capsys.readouterr().err
     assert err.startswith(f"softridge: error: cache_dir: cannot write the entry {_key(S[0])} to '{tmp_path / 'c'}'")
     assert "No space left on device" in err and "Traceback" not in err
-    assert list((tmp_path / "c").iterdir()) == [] and not (tmp_path / "full.nc").exists()
+    # no entry, nor half of one: only the (empty) file of the scenes' locks
+    assert [(p.name, p.stat().st_size) for p in (tmp_path / "c").iterdir()] == [(cache_module.LOCKS, 0)]
+    assert not (tmp_path / "full.nc").exists()
 
 
 class _ReadOnly:

@@ -9,6 +9,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 import warnings
 from pathlib import Path
 
@@ -301,6 +302,51 @@ def test_an_interrupted_sweep_resumes_without_recomputing(tmp_path):
     assert ds.attrs["from_cache"] == 2 and ds.attrs["solved"] == len(s) - 2
     assert ds.attrs["warm_starts"] == len(s) - 2  # the first new scene starts from its cached neighbour
     assert np.all(ds.converged.values == 1) and np.all(np.isfinite(ds.beta.values))
+
+
+_HOLDER = """
+import os, sys, time
+from pathlib import Path
+from softridge.cache import SceneCache
+with SceneCache(sys.argv[1]).claim(sys.argv[2]):
+    Path(sys.argv[3]).write_text("holding")
+    if sys.argv[4] == "die":
+        os._exit(0)  # never leaves the with-block: the system releases the lock
+    time.sleep(float(sys.argv[4]))
+"""
+
+
+def _hold(root, key, marker, how):
+    """A process that claims ``key`` in the cache at ``root``; returns once it holds it."""
+    proc = subprocess.Popen([sys.executable, "-c", _HOLDER, str(root), key, str(marker), how])
+    deadline = time.monotonic() + 120
+    while not marker.exists():
+        assert proc.poll() is None and time.monotonic() < deadline, "the holder did not start"
+        time.sleep(0.01)
+    marker.unlink()
+    return proc
+
+
+def test_a_scene_claimed_by_another_process_is_waited_for(tmp_path):
+    """SceneCache.claim: while one process computes a scene, another that claims it waits
+    (and one that claims another scene does not); a holder that dies releases it."""
+    from softridge.cache import SceneCache
+
+    cache, key, other, marker = SceneCache(tmp_path / "cache"), "0123456789ab" + "0" * 20, "f" * 32, tmp_path / "m"
+    proc = _hold(cache.root, key, marker, "2.0")
+    t0 = time.perf_counter()
+    with cache.claim(other):
+        free = time.perf_counter() - t0
+    with cache.claim(key):
+        waited = time.perf_counter() - t0
+    assert proc.wait(timeout=60) == 0
+    assert free < 0.5 and waited > 1.0  # the holder sleeps 2 s once it holds the scene
+    proc = _hold(cache.root, key, marker, "die")
+    assert proc.wait(timeout=60) == 0
+    t0 = time.perf_counter()
+    with cache.claim(key):
+        assert time.perf_counter() - t0 < 0.5
+    assert [p.name for p in cache.root.iterdir()] == [".locks"]  # one file, not one per scene
 
 
 def test_processes_and_a_dask_local_cluster_give_the_same_numbers(cached, tmp_path, worker_compilation_cache):

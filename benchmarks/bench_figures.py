@@ -7,8 +7,9 @@ Each run is the command line in a fresh process, into an empty output folder (so
 is solved again: the folder holds the cache of solves), in two states of JAX's persistent
 compilation cache: empty (the first process on a fresh machine) and filled by that first run
 (every later process). `--quick` always; `--full` adds the full set on the filled cache (about
-7 minutes on this machine, so not part of `make bench`). The per-figure seconds are those the
-command writes to its summary.
+5 to 10 minutes on this machine, so not part of `make bench`), its figures side by side on the
+command's default processes (one per core). The per-figure seconds are those the command writes
+to its summary; with several processes they add up to more than the wall time.
 """
 
 from __future__ import annotations
@@ -41,7 +42,7 @@ def run_figures(out: Path, cache: Path, quick: bool) -> dict:
     if done.returncode != 0:
         raise RuntimeError(f"softridge figures failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}")
     summary = json.loads((out / "figures.json").read_text())
-    return {"wall_s": wall, "total_seconds": summary["total_seconds"],
+    return {"wall_s": wall, "total_seconds": summary["total_seconds"], "workers": summary["workers"],
             "figures": {r["name"]: r.get("seconds") for r in summary["figures"]}}
 
 
@@ -70,5 +71,5 @@ def main(full: bool = False) -> dict:
 
 if __name__ == "__main__":
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--full", action="store_true", help="the full set as well (about 7 minutes)")
+    p.add_argument("--full", action="store_true", help="the full set as well (5 to 10 minutes)")
     main(p.parse_args().full)

@@ -186,16 +186,18 @@ def _speed_goals() -> list[str]:
     if figures:
         for name, r in figures["runs"].items():
             goal = figures["goals_s"]["quick" if name.startswith("quick") else "full"]
+            workers = r.get("workers", 1)
+            side = "" if workers == 1 else f", figures side by side on {workers} processes"
             rows.append(f"| `softridge figures{' --quick' if name.startswith('quick') else ''}`, fresh process, "
-                        f"empty output folder, {name.split(', ', 1)[1]} | {r['wall_s']:.1f} s | ≤ {goal:g} s | "
-                        "each figure's own (its numbers in figures.json) |")
+                        f"empty output folder, {name.split(', ', 1)[1]}{side} | {r['wall_s']:.1f} s | "
+                        f"≤ {goal:g} s | each figure's own (its numbers in figures.json) |")
     if not rows:
         return []
     return ["## Speed goals (issue 18), from the files below", "",
             "Each row from its own benchmark's last run (the machine's speed drifts by up to 2× between hours "
             "and days: compare within one file).", "",
             "| what | measured | goal | error of the result |", "|---|---|---|---|", *rows, "",
-            "The full `softridge figures` set (`bench_figures.py --full`, about 7 minutes) and `make test` are "
+            "The full `softridge figures` set (`bench_figures.py --full`, 5 to 10 minutes) and `make test` are "
             "timed outside `make bench` (CHANGELOG).", ""]
 
 

@@ -256,7 +256,7 @@ def _select(only) -> list:
     return names
 
 
-def run_figures(out, quick: bool = False, only=None, cache_dir=None) -> dict:
+def run_figures(out, quick: bool = False, only=None, cache_dir=None, workers: int | None = None) -> dict:
     """Run the figure examples into ``out/<name>/``, time each and write ``out/figures.json``.
 
     One shared cache of solves serves them all (``out/cache`` unless ``cache_dir``).
@@ -264,6 +264,12 @@ def run_figures(out, quick: bool = False, only=None, cache_dir=None) -> dict:
     A figure that raises is recorded (status "failed", the error) and the others still
     run. Rerunning a subset (``only``) updates those rows of an existing figures.json
     (of the same mode). Each runs inside `plotting.style`.
+
+    With more than one worker the figures run side by side on spawned processes (in the
+    paper's order, each taken by the next free process), and the sweeps inside a figure
+    run in its process: the processes then match the cores, and a figure whose sweep is
+    one long chain (Fig. hr ends at γ_s/GH = 1e4) no longer keeps the other core idle. A
+    scene two figures need is solved once: the other waits for it (`cache.SceneCache.claim`).
 
     Parameters
     ----------
@@ -275,17 +281,21 @@ def run_figures(out, quick: bool = False, only=None, cache_dir=None) -> dict:
         Figure labels (default: all that the examples declare).
     cache_dir : str or Path, optional
         The shared cache of solves (default ``out/cache``).
+    workers : int, optional
+        Figures run side by side (default: one per core for the full set, 1 in quick mode,
+        whose figures take seconds each and share this process's compiled kernels).
 
     Returns
     -------
     dict
-        What figures.json holds: quick, total_seconds, failed, figures (one row each:
-        name, status, seconds, files, numbers, error).
+        What figures.json holds: quick, total_seconds (the figures' own seconds added),
+        wall_seconds, workers, failed, figures (one row each: name, status, seconds,
+        files, numbers, error).
 
     Raises
     ------
     ValueError
-        For an unknown figure label.
+        For an unknown figure label or a bad ``workers``.
     FileNotFoundError
         When the examples folder cannot be found.
 
@@ -298,26 +308,78 @@ def run_figures(out, quick: bool = False, only=None, cache_dir=None) -> dict:
     names = _select(only)
     cache = Path(cache_dir) if cache_dir is not None else out / "cache"
     examples_dir()  # a clear error before anything runs
-    rows = []
-    for name in names:
-        module = load_example(name)
-        target = out / name
-        t0 = time.perf_counter()
-        try:
-            with plotting.style():
-                numbers, status, error = module.main(out=target, quick=quick, cache_dir=cache), "ok", None
-        except Exception as err:  # one broken figure must not hide the others' results
-            numbers, status, error = {}, "failed", f"{type(err).__name__}: {err}"
-        seconds = time.perf_counter() - t0
-        files = sorted(p.relative_to(out).as_posix() for p in target.rglob("*") if p.is_file()) \
-            if target.is_dir() else []
-        rows.append({"name": name, "status": status, "seconds": round(seconds, 2), "files": files,
-                     "numbers": jsonable(numbers), "error": error})
-        print(f"[figures] {name}: {status} in {seconds:.1f} s" + (f" ({error})" if error else ""), flush=True)
+    workers = _figure_workers(workers, quick, len(names))
+    t0 = time.perf_counter()
+    rows = _run_side_by_side(names, out, quick, cache, workers) if workers > 1 else \
+        [_run_figure(name, out, quick, cache) for name in names]
     summary = _merge(out / "figures.json", rows, quick)
+    summary.update(wall_seconds=round(time.perf_counter() - t0, 2), workers=workers)
     out.mkdir(parents=True, exist_ok=True)
     (out / "figures.json").write_text(json.dumps(summary, indent=1, allow_nan=False))
     return summary
+
+
+def _figure_workers(workers, quick: bool, count: int) -> int:
+    if workers is None:
+        return 1 if quick else max(1, min(os.cpu_count() or 1, count))
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"workers must be an integer ≥ 1 or None (one per core), got {workers!r}")
+    return min(workers, max(count, 1))
+
+
+def _run_figure(name: str, out: Path, quick: bool, cache: Path, sweep_workers: int | None = None) -> dict:
+    """One figure, timed: its row of figures.json (a figure that raises is a failed row).
+    ``sweep_workers`` goes to the example's ``main`` where it takes ``workers``."""
+    module = load_example(name)
+    target = out / name
+    options = {"out": target, "quick": quick, "cache_dir": cache}
+    if sweep_workers is not None and "workers" in inspect.signature(module.main).parameters:
+        options["workers"] = sweep_workers
+    t0 = time.perf_counter()
+    try:
+        with plotting.style():
+            numbers, status, error = module.main(**options), "ok", None
+    except Exception as err:  # one broken figure must not hide the others' results
+        numbers, status, error = {}, "failed", f"{type(err).__name__}: {err}"
+    seconds = time.perf_counter() - t0
+    files = sorted(p.relative_to(out).as_posix() for p in target.rglob("*") if p.is_file()) \
+        if target.is_dir() else []
+    print(f"[figures] {name}: {status} in {seconds:.1f} s" + (f" ({error})" if error else ""), flush=True)
+    return {"name": name, "status": status, "seconds": round(seconds, 2), "files": files,
+            "numbers": jsonable(numbers), "error": error}
+
+
+def _init_figure_worker() -> None:
+    import matplotlib
+
+    from .processes import init_worker
+
+    matplotlib.use("Agg")  # a worker writes files
+    init_worker()
+
+
+def _run_side_by_side(names: list, out: Path, quick: bool, cache: Path, workers: int) -> list:
+    """The figures on ``workers`` spawned processes, one sweep worker each; in this process
+    when no pool can start here. A process that dies fails the figures it had not finished."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    from .processes import pool_unavailable, spawn_pool
+
+    reason = pool_unavailable()
+    if reason is not None:
+        print(f"[figures] running in this process: {reason}", flush=True)
+        return [_run_figure(name, out, quick, cache) for name in names]
+    rows = {}
+    with spawn_pool(workers, initializer=_init_figure_worker) as pool:
+        futures = {pool.submit(_run_figure, name, out, quick, cache, 1): name for name in names}
+        for future, name in futures.items():
+            try:
+                rows[name] = future.result()
+            except BrokenProcessPool as err:
+                rows[name] = {"name": name, "status": "failed", "seconds": None, "files": [], "numbers": {},
+                              "error": f"its worker process died ({err}); a process killed by the system may "
+                                       "have run out of memory: rerun it with --only and fewer workers"}
+    return [rows[name] for name in names]
 
 
 def _merge(path: Path, rows: list, quick: bool) -> dict:
@@ -331,12 +393,12 @@ def _merge(path: Path, rows: list, quick: bool) -> dict:
             old = []
     order = {name: i for i, name in enumerate(PAPER_FIGURES)}
     figures = sorted(old + rows, key=lambda r: order.get(r["name"], len(order)))
-    return {"quick": quick, "total_seconds": round(sum(r["seconds"] for r in figures), 2),
+    return {"quick": quick, "total_seconds": round(sum(r["seconds"] or 0.0 for r in figures), 2),
             "failed": [r["name"] for r in figures if r["status"] != "ok"], "figures": figures}
 
 
 def main(argv=None) -> int:
-    """The command ``softridge figures --out DIR [--quick] [--only NAME ...] [--cache-dir DIR]``.
+    """The command ``softridge figures --out DIR [--quick] [--only NAME ...] [--cache-dir DIR] [--workers N]``.
 
     Uses the Agg backend and float64, runs `run_figures` and prints a table.
 
@@ -356,7 +418,11 @@ def main(argv=None) -> int:
                    help=f"coarse resolution, few points (default from ${QUICK_ENV})")
     p.add_argument("--only", nargs="+", metavar="NAME", choices=list(PAPER_FIGURES), help="run only these figures")
     p.add_argument("--cache-dir", type=Path, default=None, help="shared cache of solves (default: OUT/cache)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="figures side by side on this many processes (default: one per core; 1 with --quick)")
     args = p.parse_args(argv)
+    if args.workers is not None and args.workers < 1:
+        p.error(f"argument --workers: must be an integer ≥ 1, got {args.workers}")
     import matplotlib
 
     from . import enable_x64
@@ -365,10 +431,11 @@ def main(argv=None) -> int:
     matplotlib.use("Agg")  # the command writes files
     enable_x64()
     enable_compilation_cache()
-    summary = run_figures(args.out, quick=args.quick, only=args.only, cache_dir=args.cache_dir)
+    summary = run_figures(args.out, quick=args.quick, only=args.only, cache_dir=args.cache_dir, workers=args.workers)
     for r in summary["figures"]:
-        print(f"{r['name']:14s} {r['status']:6s} {r['seconds']:8.1f} s  {', '.join(r['files'])}")
-    print(f"total {summary['total_seconds']:.1f} s; wrote {args.out / 'figures.json'}")
+        print(f"{r['name']:14s} {r['status']:6s} {r['seconds'] or 0.0:8.1f} s  {', '.join(r['files'])}")
+    print(f"total {summary['total_seconds']:.1f} s of figures in {summary['wall_seconds']:.1f} s on "
+          f"{summary['workers']} process(es); wrote {args.out / 'figures.json'}")
     return 1 if summary["failed"] else 0
 
 

@@ -267,6 +267,38 @@ def test_run_figures_records_a_failing_figure(tmp_path, monkeypatch):
     assert figures.main(["--out", str(tmp_path), "--quick", "--only", "hr"]) == 1
 
 
+def test_figures_side_by_side_give_the_numbers_of_one_process(tmp_path, worker_compilation_cache):
+    """Two figures on two spawned processes (their sweeps in the figure's process): the same
+    rows and numbers as in this process, each from its own empty cache of solves."""
+    only = ["beta_lec_exp", "schematic"]
+    two = figures.run_figures(tmp_path / "two", quick=True, only=only, cache_dir=tmp_path / "c2", workers=2)
+    one = figures.run_figures(tmp_path / "one", quick=True, only=only, cache_dir=tmp_path / "c1")
+    assert (two["workers"], one["workers"]) == (2, 1) and two["failed"] == one["failed"] == []
+    assert [r["name"] for r in two["figures"]] == only  # the paper's order, whichever finished first
+    for a, b in zip(two["figures"], one["figures"], strict=True):
+        numbers = [{k: v for k, v in r["numbers"].items() if k != "files"} for r in (a, b)]  # paths differ
+        assert numbers[0] and numbers[0] == numbers[1] and a["files"] == b["files"]
+    assert two["wall_seconds"] > 0 and json.loads((tmp_path / "two" / "figures.json").read_text()) == two
+    with pytest.raises(ValueError, match=r"^workers must be an integer ≥ 1 or None \(one per core\), got 0$"):
+        figures.run_figures(tmp_path, quick=True, only=only, workers=0)
+
+
+def test_a_figure_whose_process_dies_is_a_failed_row(tmp_path, monkeypatch):
+    """A process killed under a figure fails the figures it had not finished, with the cause;
+    the run still writes its summary."""
+    examples = tmp_path / "examples"
+    examples.mkdir()
+    (examples / "dies.py").write_text('FIGURE = "schematic"\n\n\ndef main(**kwargs):\n    import os\n\n'
+                                      '    os._exit(3)\n')
+    (examples / "lives.py").write_text('FIGURE = "beta_lec_exp"\n\n\ndef main(**kwargs):\n    return {"x": 1}\n')
+    monkeypatch.setenv(figures.EXAMPLES_ENV, str(examples))
+    summary = figures.run_figures(tmp_path / "out", quick=True, only=["beta_lec_exp", "schematic"], workers=2)
+    row = {r["name"]: r for r in summary["figures"]}["schematic"]
+    assert "schematic" in summary["failed"] and row["seconds"] is None
+    assert row["error"].startswith("its worker process died (")
+    assert json.loads((tmp_path / "out" / "figures.json").read_text())["failed"] == summary["failed"]
+
+
 def test_runner_errors_are_clear(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match=r"^unknown figure\(s\) \['no_such_figure'\]; "
                                          r"choose from \['beta_lec_exp', 'schematic', "):

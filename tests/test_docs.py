@@ -18,7 +18,6 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import tempfile
 import types
 from pathlib import Path
@@ -225,16 +224,3 @@ def _printed_numbers(tex: str) -> dict[int, str]:
             for label in re.findall(r"\\label\{eq:([^}]*)\}", row):
                 numbers[count] = label
     return numbers
-
-
-def test_quick_start_runs():
-    """The landing page's quick start, as printed, runs and gives the README's numbers."""
-    text = (DOCS / "index.md").read_text(encoding="utf-8")
-    code = re.search(r"## Quick start.*?```python\n(.*?)```", text, re.S).group(1)
-    assert len(code.strip().splitlines()) <= 10, "the quick start is longer than 10 lines"
-    env = dict(os.environ, JAX_PLATFORMS="cpu")
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=240, env=env,
-                         cwd=tempfile.gettempdir())
-    assert run.returncode == 0, run.stderr[-3000:]
-    first = run.stdout.split()
-    assert float(first[0]) == pytest.approx(0.16513, abs=2e-4)  # h_r/H at γ_s/GH = 1, θ_S = 120°

@@ -24,7 +24,7 @@ LAYERS = {
     1: {"mesh", "assembly", "energy", "blockwise", "locate", "scene", "resolution", "linear", "asymptotics"},
     2: {"linsolve", "newton", "continuation", "implicit"},
     3: {"solution", "ridge", "dissipation", "beta", "sensitivity", "tip", "export"},
-    4: {"differentiable", "fit", "sweep", "cache", "data", "force", "force_velocity"},
+    4: {"differentiable", "fit", "sweep", "cache", "processes", "data", "force", "force_velocity"},
     5: {"cli", "figures", "plotting", "__init__"},
 }
 LAYER = {m: k for k, ms in LAYERS.items() for m in ms}

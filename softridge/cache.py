@@ -158,6 +158,8 @@ class SceneCache:
         A POSIX record lock on one byte of ``<root>/.locks``, at an offset given by the key:
         released when the process ends, however it ends. Where no lock can be taken (no
         ``fcntl``, a folder that cannot be written) the scene is computed without one.
+        Record locks belong to processes: threads of one process do not exclude each other
+        (at worst a scene is computed twice, as without the lock).
 
         Parameters
         ----------

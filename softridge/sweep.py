@@ -163,7 +163,6 @@ def _start_solution(start, cache: SceneCache | None):
 def run_scene(task: SceneTask, start=None) -> SceneResult:
     """Compute what ``task`` is missing; ``start`` is the neighbour (a solution, a
     SceneResult, a cache key, or None) used only if a static solve is needed."""
-
     cache = SceneCache(task.cache_root) if task.cache_root else None
     if cache is None:
         return _compute_scene(task, start, None)

@@ -7,8 +7,8 @@ Each run is the command line in a fresh process, into an empty output folder (so
 is solved again: the folder holds the cache of solves), in two states of JAX's persistent
 compilation cache: empty (the first process on a fresh machine) and filled by that first run
 (every later process). `--quick` always; `--full` adds the full set on the filled cache (about
-5 to 10 minutes on this machine, so not part of `make bench`), its figures side by side on the
-command's default processes (one per core). The per-figure seconds are those the command writes
+5 to 10 minutes on this machine, so not part of `make bench`). Each run has its figures side by
+side on the command's default processes (one per core). The per-figure seconds are those the command writes
 to its summary; with several processes they add up to more than the wall time.
 """
 

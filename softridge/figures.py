@@ -282,8 +282,8 @@ def run_figures(out, quick: bool = False, only=None, cache_dir=None, workers: in
     cache_dir : str or Path, optional
         The shared cache of solves (default ``out/cache``).
     workers : int, optional
-        Figures run side by side (default: one per core for the full set, 1 in quick mode,
-        whose figures take seconds each and share this process's compiled kernels).
+        Figures run side by side (default: one per core, at most one per figure; 1 runs
+        them in this process).
 
     Returns
     -------
@@ -308,7 +308,7 @@ def run_figures(out, quick: bool = False, only=None, cache_dir=None, workers: in
     names = _select(only)
     cache = Path(cache_dir) if cache_dir is not None else out / "cache"
     examples_dir()  # a clear error before anything runs
-    workers = _figure_workers(workers, quick, len(names))
+    workers = _figure_workers(workers, len(names))
     t0 = time.perf_counter()
     rows = _run_side_by_side(names, out, quick, cache, workers) if workers > 1 else \
         [_run_figure(name, out, quick, cache) for name in names]
@@ -319,9 +319,9 @@ def run_figures(out, quick: bool = False, only=None, cache_dir=None, workers: in
     return summary
 
 
-def _figure_workers(workers, quick: bool, count: int) -> int:
+def _figure_workers(workers, count: int) -> int:
     if workers is None:
-        return 1 if quick else max(1, min(os.cpu_count() or 1, count))
+        return max(1, min(os.cpu_count() or 1, count))
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers must be an integer ≥ 1 or None (one per core), got {workers!r}")
     return min(workers, max(count, 1))
@@ -419,7 +419,7 @@ def main(argv=None) -> int:
     p.add_argument("--only", nargs="+", metavar="NAME", choices=list(PAPER_FIGURES), help="run only these figures")
     p.add_argument("--cache-dir", type=Path, default=None, help="shared cache of solves (default: OUT/cache)")
     p.add_argument("--workers", type=int, default=None,
-                   help="figures side by side on this many processes (default: one per core; 1 with --quick)")
+                   help="figures side by side on this many processes (default: one per core)")
     args = p.parse_args(argv)
     if args.workers is not None and args.workers < 1:
         p.error(f"argument --workers: must be an integer ≥ 1, got {args.workers}")

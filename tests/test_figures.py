@@ -247,6 +247,7 @@ def test_run_figures_writes_summary_and_reuses_cache(tmp_path, cache):
     summary = figures.run_figures(tmp_path, quick=True, only=["beta_lec_exp"], cache_dir=cache)
     saved = json.loads((tmp_path / "figures.json").read_text())
     assert saved == summary and saved["quick"] is True and saved["failed"] == []
+    assert saved["workers"] == 1  # one figure: this process, whatever the cores
     row = saved["figures"][0]
     assert row["name"] == "beta_lec_exp" and row["status"] == "ok" and row["seconds"] > 0
     assert {f"beta_lec_exp/beta_lec_exp.{e}" for e in ("png", "pdf", "json")} <= set(row["files"])
@@ -261,7 +262,7 @@ def test_run_figures_records_a_failing_figure(tmp_path, monkeypatch):
             raise RuntimeError("broken on purpose")
 
     monkeypatch.setattr(figures, "load_example", lambda name: Broken)
-    summary = figures.run_figures(tmp_path, quick=True, only=["schematic", "hr"])
+    summary = figures.run_figures(tmp_path, quick=True, only=["schematic", "hr"], workers=1)  # the patch is here
     assert summary["failed"] == ["schematic", "hr"]
     assert "broken on purpose" in summary["figures"][0]["error"]
     assert figures.main(["--out", str(tmp_path), "--quick", "--only", "hr"]) == 1
@@ -272,7 +273,7 @@ def test_figures_side_by_side_give_the_numbers_of_one_process(tmp_path, worker_c
     rows and numbers as in this process, each from its own empty cache of solves."""
     only = ["beta_lec_exp", "schematic"]
     two = figures.run_figures(tmp_path / "two", quick=True, only=only, cache_dir=tmp_path / "c2", workers=2)
-    one = figures.run_figures(tmp_path / "one", quick=True, only=only, cache_dir=tmp_path / "c1")
+    one = figures.run_figures(tmp_path / "one", quick=True, only=only, cache_dir=tmp_path / "c1", workers=1)
     assert (two["workers"], one["workers"]) == (2, 1) and two["failed"] == one["failed"] == []
     assert [r["name"] for r in two["figures"]] == only  # the paper's order, whichever finished first
     for a, b in zip(two["figures"], one["figures"], strict=True):

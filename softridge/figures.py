@@ -310,8 +310,7 @@ def run_figures(out, quick: bool = False, only=None, cache_dir=None, workers: in
     examples_dir()  # a clear error before anything runs
     workers = _figure_workers(workers, len(names))
     t0 = time.perf_counter()
-    rows = _run_side_by_side(names, out, quick, cache, workers) if workers > 1 else \
-        [_run_figure(name, out, quick, cache) for name in names]
+    rows = _run_all(names, out, quick, cache, workers)
     summary = _merge(out / "figures.json", rows, quick)
     summary.update(wall_seconds=round(time.perf_counter() - t0, 2), workers=workers)
     out.mkdir(parents=True, exist_ok=True)
@@ -320,11 +319,10 @@ def run_figures(out, quick: bool = False, only=None, cache_dir=None, workers: in
 
 
 def _figure_workers(workers, count: int) -> int:
-    if workers is None:
-        return max(1, min(os.cpu_count() or 1, count))
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"workers must be an integer ≥ 1 or None (one per core), got {workers!r}")
-    return min(workers, max(count, 1))
+    from .processes import check_workers
+
+    workers = check_workers(workers)
+    return max(1, min(workers or os.cpu_count() or 1, count))
 
 
 def _run_figure(name: str, out: Path, quick: bool, cache: Path, sweep_workers: int | None = None) -> dict:
@@ -358,16 +356,18 @@ def _init_figure_worker() -> None:
     init_worker()
 
 
-def _run_side_by_side(names: list, out: Path, quick: bool, cache: Path, workers: int) -> list:
-    """The figures on ``workers`` spawned processes, one sweep worker each; in this process
-    when no pool can start here. A process that dies fails the figures it had not finished."""
+def _run_all(names: list, out: Path, quick: bool, cache: Path, workers: int) -> list:
+    """The figures' rows: on ``workers`` spawned processes, one sweep worker each, or in
+    this process (one worker, or no pool can start here). A process that dies fails the
+    figures it had not finished."""
     from concurrent.futures.process import BrokenProcessPool
 
     from .processes import pool_unavailable, spawn_pool
 
-    reason = pool_unavailable()
+    reason = pool_unavailable() if workers > 1 else None
     if reason is not None:
         print(f"[figures] running in this process: {reason}", flush=True)
+    if workers == 1 or reason is not None:
         return [_run_figure(name, out, quick, cache) for name in names]
     rows = {}
     with spawn_pool(workers, initializer=_init_figure_worker) as pool:

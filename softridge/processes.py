@@ -10,8 +10,32 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing
+import numbers
 import os
 import sys
+
+
+def check_workers(workers) -> int | None:
+    """A number of worker processes: an integer ≥ 1, or None for one per CPU core.
+
+    Parameters
+    ----------
+    workers : int or None
+
+    Returns
+    -------
+    int or None
+
+    Raises
+    ------
+    ValueError
+        Naming ``workers``, for anything else (a bool, a float, 0).
+    """
+    if workers is None:
+        return None
+    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
+        raise ValueError(f"workers must be an integer ≥ 1 or None (one per CPU core), got {workers!r}")
+    return int(workers)
 
 
 def init_worker() -> None:

@@ -54,7 +54,7 @@ from .checks import validate_n
 from .dissipation import Sampling, sampling_for
 from .errors import ParallelFallbackWarning, SolverError
 from .materials import as_material
-from .processes import init_worker, pool_unavailable, spawn_pool
+from .processes import check_workers, init_worker, pool_unavailable, spawn_pool
 from .resolution import Resolution, get_resolution, tip_element_size
 from .scene import Scene, as_scene, check_s, check_theta, surface_energy_ratio
 from .solution import RidgeSolution
@@ -341,11 +341,10 @@ def _check_workers(workers, client):
         if not (hasattr(client, "submit") and hasattr(client, "gather")):
             raise TypeError(f"client must be a dask.distributed.Client, got {type(client).__name__}")
         return None
-    if workers is None:
-        return None
-    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
-        raise _Invalid("workers", f"workers must be an integer ≥ 1 or None (one per CPU core), got {workers!r}")
-    return int(workers)
+    try:
+        return check_workers(workers)
+    except ValueError as err:
+        raise _Invalid("workers", str(err)) from None
 
 
 @dataclasses.dataclass(frozen=True)

@@ -280,7 +280,7 @@ def test_figures_side_by_side_give_the_numbers_of_one_process(tmp_path, worker_c
         numbers = [{k: v for k, v in r["numbers"].items() if k != "files"} for r in (a, b)]  # paths differ
         assert numbers[0] and numbers[0] == numbers[1] and a["files"] == b["files"]
     assert two["wall_seconds"] > 0 and json.loads((tmp_path / "two" / "figures.json").read_text()) == two
-    with pytest.raises(ValueError, match=r"^workers must be an integer ≥ 1 or None \(one per core\), got 0$"):
+    with pytest.raises(ValueError, match=r"^workers must be an integer ≥ 1 or None \(one per CPU core\), got 0$"):
         figures.run_figures(tmp_path, quick=True, only=only, workers=0)
 
 
